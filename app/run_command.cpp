@@ -1,0 +1,104 @@
+// dedstream run [CASE.toml] [--set KEY=VALUE]... [--out DIR] [--json] [--quiet]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "dedstream/core/constants.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/io/case_file.hpp"
+#include "dedstream/io/results.hpp"
+#include "dedstream/simulation.hpp"
+#include "progress_bar.hpp"
+
+namespace dedstream::app {
+
+namespace {
+
+struct RunArgs {
+    std::string case_file;
+    std::vector<std::string> sets;
+    std::string out_dir;
+    bool json = false;
+    bool quiet = false;
+    bool write_inflow = false;
+};
+
+void print_human_summary(const RunResult& r) {
+    const model::Case& c = r.case_;
+    std::string dispersion = c.process.dispersion_name.empty()
+                                 ? fmt::format("{} deg", io::short_number(c.process.dispersion_rad / units::deg))
+                                 : fmt::format("{} ({} deg)", c.process.dispersion_name,
+                                               io::short_number(c.process.dispersion_rad / units::deg));
+    fmt::print("dedstream run: {} engine, {} grains, seed {}, insertion {}, f = {} (dt = {:.3g} s)\n", r.engine,
+               c.powder.grains, c.run.seed, model::to_string(c.process.insertion), c.run.timestep_factor,
+               r.stats.timestep_s);
+    fmt::print("  nozzle {} ({} outlets, focus at {:.2f} mm), {} grains of r = {} um\n", c.nozzle.preset,
+               c.nozzle.outlets, inflow::focus_depth_m(c.nozzle) / units::mm, c.powder.material,
+               io::short_number(c.powder.radius_m / units::um));
+    fmt::print("  carrier gas {} L/min -> grains at {:.2f} m/s ({}), {} g/min = {:.4g} grains/s, dispersion {}\n",
+               io::short_number(c.process.carrier_gas_m3_s / units::litre_per_min), r.grain_speed_m_s,
+               model::to_string(c.process.speed_model),
+               io::short_number(c.process.deposition_rate_kg_s / units::gram_per_min), r.insertion_rate_per_s,
+               dispersion);
+    for (const auto& s : r.standoffs)
+        fmt::print("  collided fraction within {:>4} mm: {:.4f} +- {:.4f}  ({} grains)\n",
+                   io::short_number(s.standoff_m / units::mm), s.fraction, s.standard_error, s.collided_grains);
+    if (std::isfinite(r.mean_rebound_deg))
+        fmt::print("  contacts: {}, mean rebound angle {:.2f} deg\n", r.contacts, r.mean_rebound_deg);
+    else
+        fmt::print("  contacts: 0\n");
+    fmt::print("  simulated {:.3f} ms in {:.2f} s ({} steps, {:.3g} grain-steps/s)\n", r.stats.simulated_s * 1e3,
+               r.wall_seconds, r.stats.steps, r.wall_seconds > 0 ? r.stats.grain_steps / r.wall_seconds : 0.0);
+}
+
+int run(const RunArgs& args) {
+    toml::table table = args.case_file.empty() ? toml::table{} : io::read_case_file(args.case_file);
+    for (const auto& s : args.sets) io::apply_override(table, s);
+    const model::Case c = io::build_case(table);
+
+    ProgressBar bar(!args.quiet);
+    RunOptions options;
+    options.progress = &bar;
+    options.keep_contacts = true;
+    RunResult r = run_case(c, options);
+
+    if (!args.out_dir.empty()) io::write_run_directory(args.out_dir, r, args.write_inflow);
+    if (args.json)
+        std::cout << io::summary_json(r).dump() << std::endl;
+    else
+        print_human_summary(r);
+    return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_code) {
+    auto args = std::make_shared<RunArgs>();
+    CLI::App* cmd = app.add_subcommand("run", "Run one case (the built-in default case without CASE)");
+    cmd->add_option("case", args->case_file, "Case file (TOML)");
+    cmd->add_option("--set", args->sets, "Override a case key: section.key=VALUE (VALUE is TOML)")
+        ->type_name("KEY=VALUE");
+    cmd->add_option("--out", args->out_dir, "Write summary.json, contacts.csv and case.toml into DIR")
+        ->type_name("DIR");
+    cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
+    cmd->add_flag("--quiet", args->quiet, "No progress bar");
+    cmd->add_flag("--write-inflow", args->write_inflow, "Also write DIR/inflow.csv (every grain's entry)");
+    cmd->callback([args, &exit_code] { exit_code = run(*args); });
+}
+
+void add_keys_command(CLI::App& app, int& exit_code) {
+    CLI::App* cmd = app.add_subcommand("keys", "List every case key, its unit and allowed values, and its default");
+    cmd->callback([&exit_code] {
+        for (const auto& k : io::documented_keys())
+            fmt::print("{:<32} default {:<20} {}\n", k.key, k.default_value, k.allowed);
+        exit_code = 0;
+    });
+}
+
+}  // namespace dedstream::app

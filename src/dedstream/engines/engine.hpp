@@ -1,0 +1,44 @@
+#pragma once
+// One interface for every way of advancing the model in time. An engine takes
+// a validated Case, reports events to an observer, and returns run statistics.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "dedstream/model/case.hpp"
+#include "dedstream/observe/events.hpp"
+
+namespace dedstream::engines {
+
+struct RunStats {
+    double timestep_s = 0.0;
+    double simulated_s = 0.0;
+    std::int64_t steps = 0;
+    std::int64_t grain_steps = 0;      // sum over steps of grains in flight
+    std::int64_t grains_inserted = 0;
+    std::int64_t grains_left = 0;
+    std::int64_t insertion_redraws = 0;  // positions redrawn because a real grain was in the way
+    std::int64_t neighbour_rebuilds = 0;
+};
+
+// Receives progress from long runs; called from the engine's thread.
+class ProgressSink {
+public:
+    virtual ~ProgressSink() = default;
+    // fraction: grains that have left the domain over all grains.
+    virtual void update(double fraction, double simulated_s) = 0;
+};
+
+class Engine {
+public:
+    virtual ~Engine() = default;
+    virtual std::string name() const = 0;
+    virtual RunStats run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) = 0;
+};
+
+std::unique_ptr<Engine> make_engine(model::EngineKind kind);
+
+// dt = f r_min sqrt(rho / E)   (paper eq. 6, f = run.timestep_factor)
+double time_step_s(const model::Case& c);
+
+}  // namespace dedstream::engines

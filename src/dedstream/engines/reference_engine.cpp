@@ -1,0 +1,103 @@
+#include "dedstream/engines/reference_engine.hpp"
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/engines/domain_box.hpp"
+#include "dedstream/engines/time_stepper.hpp"
+#include "dedstream/inflow/inflow_source.hpp"
+
+namespace dedstream::engines {
+
+namespace {
+
+StepperConfig stepper_config(const model::Case& c) {
+    StepperConfig s;
+    s.timestep_s = time_step_s(c);
+    s.gravity_m_s2 = {0.0, 0.0, standard_gravity_m_s2};
+    s.youngs_modulus_pa = c.powder.youngs_modulus_pa;
+    s.poisson_ratio = c.powder.poisson_ratio;
+    s.friction_coefficient = c.powder.friction_coefficient;
+    s.density_kg_m3 = c.powder.density_kg_m3;
+    s.max_radius_m = c.powder.radius_m;
+    return s;
+}
+
+// Places a grain that entered at time g.time_s into the stepper at its current
+// step: carried ballistically from the disc to t_k, with the half-step velocity
+// that makes the subsequent leapfrog drift the exact parabola.
+void insert_grain(TimeStepper& stepper, inflow::InflowSource& source, inflow::InflowGrain& g, observe::Observer& obs,
+                  RunStats& stats) {
+    const Vec3 gravity{0.0, 0.0, standard_gravity_m_s2};
+    const double dt = stepper.timestep_s();
+    const double tau = stepper.time_s() - g.time_s;
+    Vec3 p = g.position + g.velocity * tau + gravity * (0.5 * tau * tau);
+    while (stepper.overlaps_any(p, g.radius_m)) {
+        // A real grain (deflected back towards the outlet) is in the way.
+        if (!source.redraw_position(g))
+            throw std::runtime_error("no free place on the outlet disc for grain " + std::to_string(g.id));
+        ++stats.insertion_redraws;
+        p = g.position + g.velocity * tau + gravity * (0.5 * tau * tau);
+    }
+    stepper.add_grain(g.id, p, g.velocity + gravity * (tau - 0.5 * dt), g.radius_m);
+    obs.on_grain_inserted(g.id, g.time_s, g.position, g.velocity);
+    ++stats.grains_inserted;
+}
+
+void remove_escaped(TimeStepper& stepper, const DomainBox& box, observe::Observer& obs, RunStats& stats,
+                    std::vector<std::size_t>& scratch) {
+    const GrainStore& g = stepper.grains();
+    scratch.clear();
+    for (std::size_t i = 0; i < g.size(); ++i)
+        if (!box.contains(g.position(i)) && g.alive[i]) scratch.push_back(i);
+    for (std::size_t slot : scratch) {
+        const std::int64_t id = g.id[slot];
+        const Vec3 p = g.position(slot), v = g.velocity(slot);
+        stepper.remove_grain(slot);
+        obs.on_grain_left(id, stepper.time_s(), p, v);
+        ++stats.grains_left;
+    }
+}
+
+}  // namespace
+
+RunStats ReferenceEngine::run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) {
+    RunStats stats;
+    const StepperConfig config = stepper_config(c);
+    stats.timestep_s = config.timestep_s;
+    TimeStepper stepper(config, observer);
+    inflow::InflowSource source(c);
+    const DomainBox box = DomainBox::of(c);
+    std::optional<inflow::InflowGrain> pending = source.next();
+    std::vector<std::size_t> scratch;
+    const auto total = static_cast<double>(source.total());
+
+    while (true) {
+        // Grains due in (t_{k-1}, t_k] enter now.
+        while (pending && pending->time_s <= stepper.time_s()) {
+            insert_grain(stepper, source, *pending, observer, stats);
+            pending = source.next();
+        }
+        if (stepper.grains_in_flight() == 0) {
+            if (!pending) break;
+            // Nothing in flight: jump straight to the step of the next entry.
+            stepper.skip_to_step(static_cast<std::int64_t>(std::ceil(pending->time_s / config.timestep_s)));
+            continue;
+        }
+        stats.grain_steps += static_cast<std::int64_t>(stepper.grains_in_flight());
+        stepper.step();
+        ++stats.steps;
+        remove_escaped(stepper, box, observer, stats, scratch);
+        if (progress && (stats.steps & 4095) == 0)
+            progress->update(static_cast<double>(stats.grains_left) / total, stepper.time_s());
+    }
+    stats.simulated_s = stepper.time_s();
+    stats.neighbour_rebuilds = stepper.neighbour_rebuilds();
+    if (progress) progress->update(1.0, stats.simulated_s);
+    return stats;
+}
+
+}  // namespace dedstream::engines

@@ -1,0 +1,100 @@
+#include "dedstream/engines/two_grain_impact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "dedstream/contact/cundall_strack.hpp"
+#include "dedstream/core/constants.hpp"
+#include "dedstream/engines/time_stepper.hpp"
+
+namespace dedstream::engines {
+
+namespace {
+
+class FirstContact final : public observe::Observer {
+public:
+    void on_contact_ended(const observe::ContactRecord& c) override {
+        if (!record) record = c;
+    }
+    std::optional<observe::ContactRecord> record;
+};
+
+double kinetic_energy(const GrainStore& g) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        e += 0.5 * g.mass(i) * norm2(g.velocity(i)) + 0.5 / g.inv_inertia[i] * norm2(g.spin[i]);
+    return e;
+}
+
+Vec3 angular_momentum(const GrainStore& g) {
+    Vec3 l;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        l += cross(g.position(i), g.velocity(i) * g.mass(i)) + g.spin[i] * (1.0 / g.inv_inertia[i]);
+    return l;
+}
+
+}  // namespace
+
+ImpactResult simulate_impact(const ImpactSetup& s) {
+    const model::Powder& mat = s.material;
+    const double r1 = s.radius1_m, r2 = s.radius2_m;
+    const double m1 = mat.density_kg_m3 * 4.0 / 3.0 * pi * r1 * r1 * r1;
+    const double m2 = mat.density_kg_m3 * 4.0 / 3.0 * pi * r2 * r2 * r2;
+    const double M = m1 + m2;
+
+    StepperConfig config;
+    config.timestep_s = s.timestep_factor * std::min(r1, r2) * std::sqrt(mat.density_kg_m3 / mat.youngs_modulus_pa);
+    config.youngs_modulus_pa = mat.youngs_modulus_pa;
+    config.poisson_ratio = mat.poisson_ratio;
+    config.friction_coefficient = mat.friction_coefficient;
+    config.density_kg_m3 = mat.density_kg_m3;
+    config.max_radius_m = std::max(r1, r2);
+
+    const double D = r1 + r2, b = s.impact_parameter * D, V = s.relative_speed_m_s;
+    const double sx = std::sqrt(D * D - b * b) + V * (1.0 - s.onset_phase) * config.timestep_s;
+
+    FirstContact first;
+    TimeStepper stepper(config, first);
+    const Vec3 v1{V * m2 / M, 0.0, 0.0}, v2{-V * m1 / M, 0.0, 0.0};
+    stepper.add_grain(0, {-m2 / M * sx, -m2 / M * b, 0.0}, v1, r1);
+    stepper.add_grain(1, {m1 / M * sx, m1 / M * b, 0.0}, v2, r2);
+
+    ImpactResult out;
+    out.timestep_s = config.timestep_s;
+    out.pre_velocity = {v1, v2};
+    const double energy_before = kinetic_energy(stepper.grains());
+    out.angular_momentum_before = angular_momentum(stepper.grains());
+
+    // A head-on contact lasts pi sqrt(m*/K_N); give it ample room, then stop.
+    const double kn = contact::normal_stiffness(mat.youngs_modulus_pa, r1, mat.youngs_modulus_pa, r2);
+    const double duration = pi * std::sqrt(m1 * m2 / M / kn);
+    const auto max_steps = static_cast<std::int64_t>(20.0 * (duration + config.timestep_s) / config.timestep_s) + 10;
+    while (!first.record && stepper.step_index() < max_steps) stepper.step();
+    if (!first.record) {
+        if (s.impact_parameter > 0.0 && stepper.active_contacts() == 0)
+            throw std::runtime_error("the grains never touched");
+        throw std::runtime_error("the contact did not end within the step limit");
+    }
+
+    const GrainStore& g = stepper.grains();
+    const observe::ContactRecord& r = *first.record;
+    out.post_velocity = {g.velocity(0), g.velocity(1)};
+    out.post_spin = {g.spin[0], g.spin[1]};
+    out.deflection_deg = {r.rebound_i_deg(), r.rebound_j_deg()};
+    out.contact_seconds = r.duration_s();
+    out.contact_steps = r.steps;
+    out.energy_ratio = kinetic_energy(g) / energy_before;
+    out.normal_stiffness = kn;
+    out.shear_stiffness = contact::shear_stiffness(mat.youngs_modulus_pa, r1, mat.poisson_ratio,
+                                                   mat.youngs_modulus_pa, r2, mat.poisson_ratio);
+    out.normal_impulse_n_s = r.normal_impulse_n_s;
+    out.tangential_impulse_n_s = norm(r.tangential_impulse_n_s);
+    out.max_overlap_m = r.max_overlap_m;
+    out.sliding = r.sliding;
+    out.angular_momentum_after = angular_momentum(g);
+    return out;
+}
+
+}  // namespace dedstream::engines

@@ -1,0 +1,87 @@
+#pragma once
+// The stream of grains entering the domain (SPEC §4), in order of entry.
+//
+// The source is engine-independent: it decides when each grain enters, at
+// which outlet, where on the disc and with what velocity, using only the seed
+// and the grain number. It already avoids overlaps with the grains it emitted
+// before, assuming they still fly freely (they are all still next to their
+// outlet, where collisions are rare); an engine that finds a real overlap at
+// insertion asks for another position with redraw_position().
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "dedstream/core/random.hpp"
+#include "dedstream/core/vec3.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/model/case.hpp"
+
+namespace dedstream::inflow {
+
+// Total grain insertion rate N_dot = m_dot / (rho 4/3 pi r^3), all outlets.
+double insertion_rate_per_s(const model::Powder& powder, const model::Process& process);
+
+struct InflowGrain {
+    std::int64_t id = 0;     // 0 .. G-1, in order of entry
+    double time_s = 0.0;     // the instant the grain's centre is on the disc
+    int outlet = 0;
+    Vec3 position;           // at time_s, on the outlet disc
+    Vec3 velocity;           // at time_s
+    double radius_m = 0.0;
+    int placement_attempts = 0;
+    RandomGenerator placement_rng{0, RandomStream::grain_placement};  // continues for redraws
+};
+
+// Draws a uniformly distributed point on an outlet disc such that a grain of
+// radius r lies wholly inside it (centre within d/2 - r of the outlet centre).
+Vec3 sample_disc_point(const OutletFrame& outlet, double usable_radius_m, RandomGenerator& rng);
+
+// The launch direction: the outlet axis tilted by psi (uniform on [0, psi_max])
+// towards azimuth phi (uniform on [0, 2 pi)) about the axis.
+Vec3 sample_direction(const OutletFrame& outlet, double psi_max_rad, RandomGenerator& rng);
+
+class InflowSource {
+public:
+    static constexpr int max_placement_attempts = 1000;
+
+    explicit InflowSource(const model::Case& c);
+
+    // The next grain to enter, or nothing once G grains have been emitted.
+    std::optional<InflowGrain> next();
+    // Time of the next grain without consuming it (infinity when exhausted).
+    double peek_time() const;
+    std::int64_t emitted() const { return emitted_; }
+    std::int64_t total() const { return total_; }
+
+    // Another position on the same disc (the engine found a real overlap).
+    // Returns false once max_placement_attempts is reached.
+    bool redraw_position(InflowGrain& grain) const;
+
+    const std::vector<OutletFrame>& outlets() const { return outlets_; }
+    double rate_per_s() const { return rate_per_s_; }
+    double speed_m_s() const { return speed_m_s_; }
+
+private:
+    struct Recent {
+        double time_s;
+        Vec3 position, velocity;
+        double radius_m;
+    };
+    void schedule_next_time();
+    bool overlaps_recent(int outlet, const Vec3& p, double radius_m, double time_s);
+
+    model::Case case_;
+    std::vector<OutletFrame> outlets_;
+    double rate_per_s_ = 0.0;
+    double speed_m_s_ = 0.0;
+    double usable_disc_radius_m_ = 0.0;
+    std::int64_t total_ = 0;
+    std::int64_t emitted_ = 0;
+    double next_time_s_ = 0.0;
+    int next_outlet_ = 0;
+    RandomGenerator timing_rng_;
+    std::vector<std::deque<Recent>> recent_;  // per outlet, grains still near the disc
+};
+
+}  // namespace dedstream::inflow

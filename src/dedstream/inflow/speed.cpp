@@ -1,0 +1,22 @@
+#include "dedstream/inflow/speed.hpp"
+
+#include "dedstream/core/constants.hpp"
+
+namespace dedstream::inflow {
+
+double carrier_gas_speed_m_s(const model::Nozzle& nozzle, const model::Process& process) {
+    const double outlet_area = pi * nozzle.outlet_diameter_m * nozzle.outlet_diameter_m / 4.0;
+    return process.carrier_gas_m3_s / (nozzle.outlets * outlet_area);
+}
+
+double speed_ratio(model::SpeedModel model, double radius_m) {
+    if (model == model::SpeedModel::size_independent) return 1.0;
+    const double span = size_dependent_max_radius_m - size_dependent_min_radius_m;
+    return 1.0 - 0.5 * (radius_m - size_dependent_min_radius_m) / span;
+}
+
+double grain_speed_m_s(const model::Case& c) {
+    return carrier_gas_speed_m_s(c.nozzle, c.process) * speed_ratio(c.process.speed_model, c.powder.radius_m);
+}
+
+}  // namespace dedstream::inflow

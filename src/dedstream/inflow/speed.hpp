@@ -1,0 +1,20 @@
+#pragma once
+// Grain speeds at the outlets (SPEC §4, paper Fig. 3).
+#include "dedstream/model/case.hpp"
+
+namespace dedstream::inflow {
+
+// v_g = phi_g / (N pi d^2 / 4): carrier gas, uniform over the outlet discs.
+double carrier_gas_speed_m_s(const model::Nozzle& nozzle, const model::Process& process);
+
+// Radii over which the paper defines the size-dependent speed ratio.
+inline constexpr double size_dependent_min_radius_m = 15e-6;
+inline constexpr double size_dependent_max_radius_m = 75e-6;
+
+// v_p / v_g: 1 for size-independent speeds; for size-dependent speeds a linear
+// fall from 1 at 15 um to 0.5 at 75 um (defined only on that interval).
+double speed_ratio(model::SpeedModel model, double radius_m);
+
+double grain_speed_m_s(const model::Case& c);
+
+}  // namespace dedstream::inflow

@@ -1,0 +1,436 @@
+#include "dedstream/io/case_file.hpp"
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/inflow/speed.hpp"
+#include "dedstream/model/presets.hpp"
+
+namespace dedstream::io {
+
+namespace {
+
+// The value as the user wrote it (TOML syntax), for error messages.
+std::string show(const toml::node& node) {
+    if (auto s = node.as_string()) return "\"" + s->get() + "\"";
+    if (auto i = node.as_integer()) return std::to_string(i->get());
+    if (auto f = node.as_floating_point()) return fmt::format("{}", f->get());
+    if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
+    if (auto a = node.as_array()) {
+        std::string out = "[";
+        for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + show(*a->get(i));
+        return out + "]";
+    }
+    if (node.is_table()) return "{...} (a table)";
+    std::ostringstream out;
+    out << node.type();
+    return out.str();
+}
+
+[[noreturn]] void reject(std::string_view key, const toml::node& value, std::string_view allowed) {
+    throw CaseError(fmt::format("invalid value for {}: {} (allowed: {})", key, show(value), allowed));
+}
+
+double as_number(std::string_view key, const toml::node& v, std::string_view allowed) {
+    double x;
+    if (auto i = v.as_integer())
+        x = static_cast<double>(i->get());
+    else if (auto f = v.as_floating_point())
+        x = f->get();
+    else
+        reject(key, v, allowed);
+    if (!std::isfinite(x)) reject(key, v, allowed);
+    return x;
+}
+
+std::int64_t as_integer(std::string_view key, const toml::node& v, std::string_view allowed) {
+    if (auto i = v.as_integer()) return i->get();
+    reject(key, v, allowed);
+}
+
+std::string as_string(std::string_view key, const toml::node& v, std::string_view allowed) {
+    if (auto s = v.as_string()) return s->get();
+    reject(key, v, allowed);
+}
+
+// A number in (lo, hi] or [lo, hi] etc.; `allowed` is the human text of the rule.
+double number_in(std::string_view key, const toml::node& v, std::string_view allowed, double lo, double hi,
+                 bool lo_open, bool hi_open) {
+    const double x = as_number(key, v, allowed);
+    const bool ok_lo = lo_open ? x > lo : x >= lo;
+    const bool ok_hi = hi_open ? x < hi : x <= hi;
+    if (!ok_lo || !ok_hi) reject(key, v, allowed);
+    return x;
+}
+double positive(std::string_view key, const toml::node& v, std::string_view allowed) {
+    return number_in(key, v, allowed, 0.0, std::numeric_limits<double>::max(), true, false);
+}
+
+using Apply = std::function<void(model::Case&, const toml::node&, std::string_view key, std::string_view allowed)>;
+
+struct KeySpec {
+    std::string_view key;
+    std::string_view allowed;
+    Apply apply;
+    std::function<std::string(const model::Case&)> current;  // value as TOML text
+};
+
+std::string q(const std::string& s) { return "\"" + s + "\""; }
+std::string num(double x) { return short_number(x); }
+
+const std::vector<KeySpec>& key_table() {
+    using model::Case;
+    static const std::vector<KeySpec> table = {
+        // [nozzle]
+        {"nozzle.preset", "\"coax12v5\" (Fraunhofer COAX 12V5: 4 outlets, R 4.54 mm, d 1.5 mm, 19.25 deg)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             auto n = model::nozzle_preset(as_string(key, v, allowed));
+             if (!n) reject(key, v, allowed);
+             c.nozzle = *n;
+         },
+         [](const Case& c) { return q(c.nozzle.preset); }},
+        {"nozzle.outlets", "an integer from 1 to 64",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const auto n = as_integer(key, v, allowed);
+             if (n < 1 || n > 64) reject(key, v, allowed);
+             c.nozzle.outlets = static_cast<int>(n);
+         },
+         [](const Case& c) { return std::to_string(c.nozzle.outlets); }},
+        {"nozzle.radial_offset_mm", "a number of mm > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.nozzle.radial_offset_m = positive(key, v, allowed) * units::mm;
+         },
+         [](const Case& c) { return num(c.nozzle.radial_offset_m / units::mm); }},
+        {"nozzle.outlet_diameter_mm", "a number of mm > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.nozzle.outlet_diameter_m = positive(key, v, allowed) * units::mm;
+         },
+         [](const Case& c) { return num(c.nozzle.outlet_diameter_m / units::mm); }},
+        {"nozzle.inclination_deg", "a number of degrees, 0 <= value < 90",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.nozzle.inclination_rad = number_in(key, v, allowed, 0.0, 90.0, false, true) * units::deg;
+         },
+         [](const Case& c) { return num(c.nozzle.inclination_rad / units::deg); }},
+        // [powder]
+        {"powder.material", "\"inconel718\" (E 208 GPa, nu 0.294, rho 8170 kg/m3, mu 0.3)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             auto m = model::material_preset(as_string(key, v, allowed));
+             if (!m) reject(key, v, allowed);
+             c.powder.material = m->material;
+             c.powder.youngs_modulus_pa = m->youngs_modulus_pa;
+             c.powder.poisson_ratio = m->poisson_ratio;
+             c.powder.density_kg_m3 = m->density_kg_m3;
+             c.powder.friction_coefficient = m->friction_coefficient;
+         },
+         [](const Case& c) { return q(c.powder.material); }},
+        {"powder.youngs_modulus_gpa", "a number of GPa > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.powder.youngs_modulus_pa = positive(key, v, allowed) * units::gpa;
+         },
+         [](const Case& c) { return num(c.powder.youngs_modulus_pa / units::gpa); }},
+        {"powder.poisson_ratio", "a number, 0 <= value <= 0.5 (also K_S/K_N)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.powder.poisson_ratio = number_in(key, v, allowed, 0.0, 0.5, false, false);
+         },
+         [](const Case& c) { return num(c.powder.poisson_ratio); }},
+        {"powder.density_kg_m3", "a number of kg/m3 > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.powder.density_kg_m3 = positive(key, v, allowed);
+         },
+         [](const Case& c) { return num(c.powder.density_kg_m3); }},
+        {"powder.friction_coefficient", "a number >= 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.powder.friction_coefficient = number_in(key, v, allowed, 0.0, 1e6, false, false);
+         },
+         [](const Case& c) { return num(c.powder.friction_coefficient); }},
+        {"powder.radius_um", "a number of micrometres > 0, smaller than the outlet radius",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.powder.radius_m = positive(key, v, allowed) * units::um;
+         },
+         [](const Case& c) { return num(c.powder.radius_m / units::um); }},
+        {"powder.grains", "an integer from 1 to 100000000",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const auto n = as_integer(key, v, allowed);
+             if (n < 1 || n > 100'000'000) reject(key, v, allowed);
+             c.powder.grains = n;
+         },
+         [](const Case& c) { return std::to_string(c.powder.grains); }},
+        // [process]
+        {"process.carrier_gas_l_min", "a number of L/min > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.process.carrier_gas_m3_s = positive(key, v, allowed) * units::litre_per_min;
+         },
+         [](const Case& c) { return num(c.process.carrier_gas_m3_s / units::litre_per_min); }},
+        {"process.deposition_rate_g_min", "a number of g/min > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.process.deposition_rate_kg_s = positive(key, v, allowed) * units::gram_per_min;
+         },
+         [](const Case& c) { return num(c.process.deposition_rate_kg_s / units::gram_per_min); }},
+        {"process.dispersion", "\"none\" (0 deg), \"medium\" (5 deg), \"strong\" (10 deg), or a half-angle in degrees, 0 <= value < 90",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             if (auto s = v.as_string()) {
+                 auto deg = model::dispersion_preset_deg(s->get());
+                 if (!deg) reject(key, v, allowed);
+                 c.process.dispersion_name = s->get();
+                 c.process.dispersion_rad = *deg * units::deg;
+             } else {
+                 c.process.dispersion_rad = number_in(key, v, allowed, 0.0, 90.0, false, true) * units::deg;
+                 c.process.dispersion_name.clear();
+             }
+         },
+         [](const Case& c) {
+             return c.process.dispersion_name.empty() ? num(c.process.dispersion_rad / units::deg)
+                                                      : q(c.process.dispersion_name);
+         }},
+        {"process.speed_model", "\"size-independent\" or \"size-dependent\" (paper Fig. 3)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const std::string s = as_string(key, v, allowed);
+             if (s == "size-independent")
+                 c.process.speed_model = model::SpeedModel::size_independent;
+             else if (s == "size-dependent")
+                 c.process.speed_model = model::SpeedModel::size_dependent;
+             else
+                 reject(key, v, allowed);
+         },
+         [](const Case& c) { return q(model::to_string(c.process.speed_model)); }},
+        {"process.insertion", "\"regular\" (grain n at n/N_dot, outlets in turn) or \"poisson\" (exponential gaps, random outlet)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const std::string s = as_string(key, v, allowed);
+             if (s == "regular")
+                 c.process.insertion = model::InsertionTiming::regular;
+             else if (s == "poisson")
+                 c.process.insertion = model::InsertionTiming::poisson;
+             else
+                 reject(key, v, allowed);
+         },
+         [](const Case& c) { return q(model::to_string(c.process.insertion)); }},
+        // [domain]
+        {"domain.half_width_mm", "a number of mm > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.domain.half_width_m = positive(key, v, allowed) * units::mm;
+         },
+         [](const Case& c) { return num(c.domain.half_width_m / units::mm); }},
+        {"domain.depth_mm", "a number of mm > 0",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.domain.depth_m = positive(key, v, allowed) * units::mm;
+         },
+         [](const Case& c) { return num(c.domain.depth_m / units::mm); }},
+        {"domain.standoffs_mm", "a non-empty list of distinct numbers of mm, each > 0 and <= domain.depth_mm",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const toml::array* list = v.as_array();
+             if (!list || list->empty()) reject(key, v, allowed);
+             std::vector<double> out;
+             for (const toml::node& item : *list) {
+                 const double mm = as_number(key, item, allowed);
+                 if (!(mm > 0.0)) reject(key, v, allowed);
+                 for (double seen : out)
+                     if (seen == mm * units::mm) reject(key, v, allowed);
+                 out.push_back(mm * units::mm);
+             }
+             c.domain.standoffs_m = out;
+         },
+         [](const Case& c) {
+             std::string s = "[";
+             for (std::size_t i = 0; i < c.domain.standoffs_m.size(); ++i)
+                 s += (i ? ", " : "") + num(c.domain.standoffs_m[i] / units::mm);
+             return s + "]";
+         }},
+        // [run]
+        {"run.seed", "an integer from 0 to 9223372036854775807",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const auto n = as_integer(key, v, allowed);
+             if (n < 0) reject(key, v, allowed);
+             c.run.seed = static_cast<std::uint64_t>(n);
+         },
+         [](const Case& c) { return std::to_string(c.run.seed); }},
+        {"run.engine", "\"reference\" (time-stepped, as YADE)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             const std::string s = as_string(key, v, allowed);
+             if (s != "reference") reject(key, v, allowed);
+             c.run.engine = model::EngineKind::reference;
+         },
+         [](const Case& c) { return q(model::to_string(c.run.engine)); }},
+        {"run.timestep_factor", "a number, 0 < value <= 1 (dt = f r_min sqrt(rho/E); 1 is the paper's)",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.run.timestep_factor = number_in(key, v, allowed, 0.0, 1.0, true, false);
+         },
+         [](const Case& c) { return num(c.run.timestep_factor); }},
+    };
+    return table;
+}
+
+const KeySpec* find_key(std::string_view key) {
+    for (const KeySpec& k : key_table())
+        if (k.key == key) return &k;
+    return nullptr;
+}
+
+std::string keys_of_section(std::string_view section) {
+    std::vector<std::string> names;
+    for (const KeySpec& k : key_table())
+        if (k.key.substr(0, k.key.find('.')) == section) names.emplace_back(k.key.substr(k.key.find('.') + 1));
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+std::string section_names() {
+    std::vector<std::string> names;
+    for (const KeySpec& k : key_table()) {
+        std::string s(k.key.substr(0, k.key.find('.')));
+        if (names.empty() || names.back() != s) names.push_back(s);
+    }
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+// Relations between keys, checked once every key is applied.
+void check_consistency(const model::Case& c, const toml::table& t) {
+    auto value_of = [&](std::string_view dotted) -> std::string {
+        const toml::node* n = t.at_path(dotted).node();
+        return n ? show(*n) : std::string("(default)");
+    };
+    const double outlet_radius_um = 0.5 * c.nozzle.outlet_diameter_m / units::um;
+    if (!(c.powder.radius_m / units::um < outlet_radius_um))
+        throw CaseError(fmt::format("invalid value for powder.radius_um: {} (allowed: a number of micrometres > 0, "
+                                    "smaller than the outlet radius, {} um for nozzle.outlet_diameter_mm = {})",
+                                    value_of("powder.radius_um"), short_number(outlet_radius_um),
+                                    short_number(c.nozzle.outlet_diameter_m / units::mm)));
+    if (c.process.speed_model == model::SpeedModel::size_dependent) {
+        const double r = c.powder.radius_m;
+        if (r < inflow::size_dependent_min_radius_m * (1 - 1e-12) ||
+            r > inflow::size_dependent_max_radius_m * (1 + 1e-12))
+            throw CaseError(fmt::format(
+                "invalid value for powder.radius_um: {} (allowed with process.speed_model = \"size-dependent\": "
+                "15 to 75 um, the range of the paper's Fig. 3)",
+                value_of("powder.radius_um")));
+    }
+    for (double s : c.domain.standoffs_m)
+        if (s > c.domain.depth_m * (1 + 1e-12))
+            throw CaseError(fmt::format("invalid value for domain.standoffs_mm: {} (allowed: each stand-off > 0 and "
+                                        "<= domain.depth_mm = {})",
+                                        value_of("domain.standoffs_mm"), short_number(c.domain.depth_m / units::mm)));
+    const double reach = c.nozzle.radial_offset_m + 0.5 * c.nozzle.outlet_diameter_m;
+    if (reach > c.domain.half_width_m)
+        throw CaseError(fmt::format(
+            "invalid value for domain.half_width_mm: {} (allowed: larger than nozzle.radial_offset_mm + half the "
+            "outlet diameter = {} mm, so that the outlets lie inside the domain)",
+            value_of("domain.half_width_mm"), short_number(reach / units::mm)));
+}
+
+}  // namespace
+
+std::string short_number(double value) {
+    // fmt's "{}" is the shortest text that reads back to the same double.
+    std::string s = fmt::format("{}", value);
+    if (s.size() > 2 && s.ends_with(".0")) s.resize(s.size() - 2);
+    return s;
+}
+
+toml::table parse_case_text(std::string_view text, std::string_view source_name) {
+    try {
+        return toml::parse(text, source_name);
+    } catch (const toml::parse_error& e) {
+        throw CaseError(fmt::format("{}:{}:{}: malformed case file: {}", source_name, e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+    }
+}
+
+toml::table read_case_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw CaseError(fmt::format("cannot read case file {}: no such file", path.string()));
+    try {
+        return toml::parse_file(path.string());
+    } catch (const toml::parse_error& e) {
+        throw CaseError(fmt::format("{}:{}:{}: malformed case file: {}", path.string(), e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+    }
+}
+
+void apply_override(toml::table& table, std::string_view assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string_view::npos)
+        throw CaseError(fmt::format("invalid --set {}: expected KEY=VALUE, e.g. --set powder.radius_um=25",
+                                    assignment));
+    std::string key(assignment.substr(0, eq));
+    std::string text(assignment.substr(eq + 1));
+    while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+    const auto dot = key.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos)
+        throw CaseError(fmt::format("invalid --set key '{}': expected section.key, one of: {}", key,
+                                    section_names()));
+    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
+    toml::node_view<toml::node> slot = table[section];
+    if (slot && !slot.is_table())
+        throw CaseError(fmt::format("invalid case: [{}] must be a table", section));
+    if (!slot) table.insert(section, toml::table{});
+    toml::table& sec = *table[section].as_table();
+    try {
+        toml::table parsed = toml::parse("v = " + text);
+        sec.insert_or_assign(name, *parsed["v"].node());
+    } catch (const toml::parse_error&) {
+        sec.insert_or_assign(name, text);  // a bare word: a string
+    }
+}
+
+model::Case build_case(const toml::table& table) {
+    // Reject anything we do not know first, so that a typo never passes silently.
+    for (const auto& [section_key, section_node] : table) {
+        const std::string section(section_key.str());
+        if (!section_node.is_table())
+            throw CaseError(fmt::format("invalid case: '{}' is not a section; sections are: {}", section,
+                                        section_names()));
+        if (keys_of_section(section).empty())
+            throw CaseError(fmt::format("unknown section [{}] (sections are: {})", section, section_names()));
+        for (const auto& [name, node] : *section_node.as_table()) {
+            const std::string dotted = section + "." + std::string(name.str());
+            if (!find_key(dotted))
+                throw CaseError(fmt::format("unknown key {} (keys of [{}]: {})", dotted, section,
+                                            keys_of_section(section)));
+        }
+    }
+    model::Case c = model::default_case();
+    // Presets first: they fill their section; explicit keys then override.
+    for (std::string_view preset : {"nozzle.preset", "powder.material"})
+        if (const toml::node* n = table.at_path(preset).node()) {
+            const KeySpec* k = find_key(preset);
+            k->apply(c, *n, k->key, k->allowed);
+        }
+    for (const KeySpec& k : key_table()) {
+        if (k.key == "nozzle.preset" || k.key == "powder.material") continue;
+        if (const toml::node* n = table.at_path(k.key).node()) k.apply(c, *n, k.key, k.allowed);
+    }
+    check_consistency(c, table);
+    return c;
+}
+
+std::string case_to_toml(const model::Case& c) {
+    std::string out;
+    std::string section;
+    for (const KeySpec& k : key_table()) {
+        const std::string s(k.key.substr(0, k.key.find('.')));
+        if (s != section) {
+            out += (section.empty() ? "" : "\n") + ("[" + s + "]\n");
+            section = s;
+        }
+        out += std::string(k.key.substr(k.key.find('.') + 1)) + " = " + k.current(c) + "\n";
+    }
+    return out;
+}
+
+std::vector<KeyDoc> documented_keys() {
+    std::vector<KeyDoc> docs;
+    const model::Case d = model::default_case();
+    for (const KeySpec& k : key_table()) docs.push_back({std::string(k.key), std::string(k.allowed), k.current(d)});
+    return docs;
+}
+
+}  // namespace dedstream::io

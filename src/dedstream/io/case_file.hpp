@@ -1,0 +1,46 @@
+#pragma once
+// Case files (TOML) and --set overrides -> a validated model::Case.
+//
+// Every key a case may hold, its unit, its type and its allowed range is
+// declared once, in case_file.cpp's key table; validation, error messages,
+// the README's key list (`dedstream keys`) and the case writer all read it.
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "dedstream/io/case_error.hpp"
+#include "dedstream/model/case.hpp"
+
+namespace dedstream::io {
+
+struct KeyDoc {
+    std::string key;      // "section.key"
+    std::string allowed;  // what values are allowed, with the unit
+    std::string default_value;
+};
+
+// Reads a TOML case file; a syntax error becomes a CaseError naming the line.
+toml::table read_case_file(const std::filesystem::path& path);
+toml::table parse_case_text(std::string_view text, std::string_view source_name);
+
+// Applies "section.key=VALUE". VALUE is read as a TOML value; anything that is
+// not one (a bare word like medium) is taken as a string.
+void apply_override(toml::table& table, std::string_view assignment);
+
+// Validates every key and builds the case. Unset keys keep the built-in
+// default (the paper's nozzle, material and densest case); a preset key
+// (nozzle.preset, powder.material) fills its section before explicit keys.
+model::Case build_case(const toml::table& table);
+
+// The case as a complete TOML document (every key, explicit) and as JSON.
+std::string case_to_toml(const model::Case& c);
+
+std::vector<KeyDoc> documented_keys();
+
+// Short text of a number: 13 -> "13", 16.5 -> "16.5" (used for stand-off names).
+std::string short_number(double value);
+
+}  // namespace dedstream::io

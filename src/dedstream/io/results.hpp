@@ -1,0 +1,32 @@
+#pragma once
+// Writers for run results: the JSON summary, the contacts table, the inflow
+// table, and the run directory that holds them.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dedstream/model/case.hpp"
+#include "dedstream/observe/events.hpp"
+#include "dedstream/simulation.hpp"
+
+namespace dedstream::io {
+
+nlohmann::ordered_json case_to_json(const model::Case& c);
+nlohmann::ordered_json summary_json(const RunResult& r);
+
+void write_contacts_csv(std::ostream& out, const std::vector<observe::ContactRecord>& records);
+// Every grain the case's inflow emits, as `grain,time_s,outlet,x_m,...` (the
+// engine-independent schedule, before any redraw an engine might need).
+void write_inflow_csv(std::ostream& out, const model::Case& c);
+
+// Writes DIR/case.toml, DIR/contacts.csv and, last, DIR/summary.json. Each file
+// is written to a temporary name and renamed, so a directory with a
+// summary.json is always complete.
+void write_run_directory(const std::filesystem::path& dir, const RunResult& r, bool with_inflow);
+
+// Writes `text` to `path` atomically (temporary file + rename).
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace dedstream::io

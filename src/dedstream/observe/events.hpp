@@ -1,0 +1,64 @@
+#pragma once
+// What an engine reports while it runs. Engines produce these events; observers
+// consume them and never reach into an engine (the LAMMPS "fix"/"compute" split).
+#include <cstdint>
+#include <vector>
+
+#include "dedstream/core/vec3.hpp"
+
+namespace dedstream::observe {
+
+// One contact between two grains, from the onset of overlap to its end.
+struct ContactRecord {
+    std::int64_t grain_i = 0, grain_j = 0;  // global grain numbers, grain_i < grain_j
+    double onset_time_s = 0.0;
+    Vec3 point;                 // contact point at onset
+    Vec3 velocity_before_i, velocity_before_j;
+    double end_time_s = 0.0;
+    Vec3 velocity_after_i, velocity_after_j;
+    Vec3 spin_after_i, spin_after_j;
+    double max_overlap_m = 0.0;
+    double normal_impulse_n_s = 0.0;      // integral of |F_N| dt
+    Vec3 tangential_impulse_n_s;          // integral of F_S dt (on i)
+    std::int64_t steps = 0;               // steps with overlap
+    bool sliding = false;                 // the Coulomb cap was reached at some step
+    bool ended_by_exit = false;           // a grain left the domain while in contact
+
+    double rebound_i_deg() const;
+    double rebound_j_deg() const;
+    double duration_s() const { return end_time_s - onset_time_s; }
+};
+
+class Observer {
+public:
+    virtual ~Observer() = default;
+    virtual void on_grain_inserted(std::int64_t /*grain*/, double /*time_s*/, const Vec3& /*position*/,
+                                   const Vec3& /*velocity*/) {}
+    virtual void on_contact_began(const ContactRecord& /*partial*/) {}
+    virtual void on_contact_ended(const ContactRecord& /*complete*/) {}
+    virtual void on_grain_left(std::int64_t /*grain*/, double /*time_s*/, const Vec3& /*position*/,
+                               const Vec3& /*velocity*/) {}
+};
+
+// Fans one event stream out to several observers, in order.
+class ObserverList final : public Observer {
+public:
+    void add(Observer& o) { observers_.push_back(&o); }
+    void on_grain_inserted(std::int64_t g, double t, const Vec3& p, const Vec3& v) override {
+        for (auto* o : observers_) o->on_grain_inserted(g, t, p, v);
+    }
+    void on_contact_began(const ContactRecord& c) override {
+        for (auto* o : observers_) o->on_contact_began(c);
+    }
+    void on_contact_ended(const ContactRecord& c) override {
+        for (auto* o : observers_) o->on_contact_ended(c);
+    }
+    void on_grain_left(std::int64_t g, double t, const Vec3& p, const Vec3& v) override {
+        for (auto* o : observers_) o->on_grain_left(g, t, p, v);
+    }
+
+private:
+    std::vector<Observer*> observers_;
+};
+
+}  // namespace dedstream::observe

@@ -1,0 +1,44 @@
+#pragma once
+// The library's front door: run one case and collect the paper's measurements.
+// Front ends (CLI, sweeps, Python) call this; none of them touches an engine.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dedstream/engines/engine.hpp"
+#include "dedstream/model/case.hpp"
+#include "dedstream/observe/events.hpp"
+
+namespace dedstream {
+
+struct StandoffResult {
+    double standoff_m = 0.0;
+    std::int64_t collided_grains = 0;
+    double fraction = 0.0;
+    double standard_error = 0.0;  // sqrt(2 f (1 - f) / G), SPEC §9
+};
+
+struct RunResult {
+    model::Case case_;
+    std::string engine;
+    engines::RunStats stats;
+    std::vector<StandoffResult> standoffs;
+    std::int64_t contacts = 0;
+    std::int64_t contacts_ended_by_exit = 0;
+    double mean_rebound_deg = 0.0;  // NaN without contacts
+    double wall_seconds = 0.0;
+    // Derived inflow quantities, for the report.
+    double grain_speed_m_s = 0.0;
+    double insertion_rate_per_s = 0.0;
+    std::vector<observe::ContactRecord> contact_log;  // filled when requested
+};
+
+struct RunOptions {
+    bool keep_contacts = true;
+    engines::ProgressSink* progress = nullptr;
+    observe::Observer* extra_observer = nullptr;  // e.g. a density-map sampler
+};
+
+RunResult run_case(const model::Case& c, const RunOptions& options = {});
+
+}  // namespace dedstream
