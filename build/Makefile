@@ -153,6 +153,19 @@ dedstream/fast:
 	$(MAKE) $(MAKESILENT) -f app/CMakeFiles/dedstream.dir/build.make app/CMakeFiles/dedstream.dir/build
 .PHONY : dedstream/fast
 
+#=============================================================================
+# Target rules for targets named dedstream_tests
+
+# Build rule for target.
+dedstream_tests: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 dedstream_tests
+.PHONY : dedstream_tests
+
+# fast build rule for target.
+dedstream_tests/fast:
+	$(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/build
+.PHONY : dedstream_tests/fast
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -164,6 +177,7 @@ help:
 	@echo "... test"
 	@echo "... dedstream"
 	@echo "... dedstream_lib"
+	@echo "... dedstream_tests"
 .PHONY : help
 
 

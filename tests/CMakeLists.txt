@@ -1,1 +1,11 @@
-# tests
+# One test file per library file, in the same layer folder.
+file(GLOB_RECURSE DEDSTREAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(dedstream_tests ${DEDSTREAM_TEST_SOURCES})
+target_link_libraries(dedstream_tests PRIVATE dedstream_lib GTest::gtest_main)
+target_include_directories(dedstream_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+include(GoogleTest)
+gtest_discover_tests(dedstream_tests DISCOVERY_TIMEOUT 60)
+
+# The command line, as a user meets it: exit codes and messages.
+add_test(NAME cli_interface
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:dedstream>)

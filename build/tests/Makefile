@@ -127,6 +127,332 @@ depend:
 	cd /work/main/build && $(CMAKE_COMMAND) -S$(CMAKE_SOURCE_DIR) -B$(CMAKE_BINARY_DIR) --check-build-system CMakeFiles/Makefile.cmake 1
 .PHONY : depend
 
+# Convenience name for target.
+tests/CMakeFiles/dedstream_tests.dir/rule:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 tests/CMakeFiles/dedstream_tests.dir/rule
+.PHONY : tests/CMakeFiles/dedstream_tests.dir/rule
+
+# Convenience name for target.
+dedstream_tests: tests/CMakeFiles/dedstream_tests.dir/rule
+.PHONY : dedstream_tests
+
+# fast build rule for target.
+dedstream_tests/fast:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/build
+.PHONY : dedstream_tests/fast
+
+contact/cundall_strack_test.o: contact/cundall_strack_test.cpp.o
+.PHONY : contact/cundall_strack_test.o
+
+# target to build an object file
+contact/cundall_strack_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/cundall_strack_test.cpp.o
+.PHONY : contact/cundall_strack_test.cpp.o
+
+contact/cundall_strack_test.i: contact/cundall_strack_test.cpp.i
+.PHONY : contact/cundall_strack_test.i
+
+# target to preprocess a source file
+contact/cundall_strack_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/cundall_strack_test.cpp.i
+.PHONY : contact/cundall_strack_test.cpp.i
+
+contact/cundall_strack_test.s: contact/cundall_strack_test.cpp.s
+.PHONY : contact/cundall_strack_test.s
+
+# target to generate assembly for a file
+contact/cundall_strack_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/cundall_strack_test.cpp.s
+.PHONY : contact/cundall_strack_test.cpp.s
+
+contact/touch_time_test.o: contact/touch_time_test.cpp.o
+.PHONY : contact/touch_time_test.o
+
+# target to build an object file
+contact/touch_time_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/touch_time_test.cpp.o
+.PHONY : contact/touch_time_test.cpp.o
+
+contact/touch_time_test.i: contact/touch_time_test.cpp.i
+.PHONY : contact/touch_time_test.i
+
+# target to preprocess a source file
+contact/touch_time_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/touch_time_test.cpp.i
+.PHONY : contact/touch_time_test.cpp.i
+
+contact/touch_time_test.s: contact/touch_time_test.cpp.s
+.PHONY : contact/touch_time_test.s
+
+# target to generate assembly for a file
+contact/touch_time_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/contact/touch_time_test.cpp.s
+.PHONY : contact/touch_time_test.cpp.s
+
+core/grain_store_test.o: core/grain_store_test.cpp.o
+.PHONY : core/grain_store_test.o
+
+# target to build an object file
+core/grain_store_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/grain_store_test.cpp.o
+.PHONY : core/grain_store_test.cpp.o
+
+core/grain_store_test.i: core/grain_store_test.cpp.i
+.PHONY : core/grain_store_test.i
+
+# target to preprocess a source file
+core/grain_store_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/grain_store_test.cpp.i
+.PHONY : core/grain_store_test.cpp.i
+
+core/grain_store_test.s: core/grain_store_test.cpp.s
+.PHONY : core/grain_store_test.s
+
+# target to generate assembly for a file
+core/grain_store_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/grain_store_test.cpp.s
+.PHONY : core/grain_store_test.cpp.s
+
+core/random_test.o: core/random_test.cpp.o
+.PHONY : core/random_test.o
+
+# target to build an object file
+core/random_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/random_test.cpp.o
+.PHONY : core/random_test.cpp.o
+
+core/random_test.i: core/random_test.cpp.i
+.PHONY : core/random_test.i
+
+# target to preprocess a source file
+core/random_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/random_test.cpp.i
+.PHONY : core/random_test.cpp.i
+
+core/random_test.s: core/random_test.cpp.s
+.PHONY : core/random_test.s
+
+# target to generate assembly for a file
+core/random_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/random_test.cpp.s
+.PHONY : core/random_test.cpp.s
+
+core/vec3_test.o: core/vec3_test.cpp.o
+.PHONY : core/vec3_test.o
+
+# target to build an object file
+core/vec3_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/vec3_test.cpp.o
+.PHONY : core/vec3_test.cpp.o
+
+core/vec3_test.i: core/vec3_test.cpp.i
+.PHONY : core/vec3_test.i
+
+# target to preprocess a source file
+core/vec3_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/vec3_test.cpp.i
+.PHONY : core/vec3_test.cpp.i
+
+core/vec3_test.s: core/vec3_test.cpp.s
+.PHONY : core/vec3_test.s
+
+# target to generate assembly for a file
+core/vec3_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/core/vec3_test.cpp.s
+.PHONY : core/vec3_test.cpp.s
+
+engines/reference_engine_test.o: engines/reference_engine_test.cpp.o
+.PHONY : engines/reference_engine_test.o
+
+# target to build an object file
+engines/reference_engine_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/reference_engine_test.cpp.o
+.PHONY : engines/reference_engine_test.cpp.o
+
+engines/reference_engine_test.i: engines/reference_engine_test.cpp.i
+.PHONY : engines/reference_engine_test.i
+
+# target to preprocess a source file
+engines/reference_engine_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/reference_engine_test.cpp.i
+.PHONY : engines/reference_engine_test.cpp.i
+
+engines/reference_engine_test.s: engines/reference_engine_test.cpp.s
+.PHONY : engines/reference_engine_test.s
+
+# target to generate assembly for a file
+engines/reference_engine_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/reference_engine_test.cpp.s
+.PHONY : engines/reference_engine_test.cpp.s
+
+engines/time_stepper_test.o: engines/time_stepper_test.cpp.o
+.PHONY : engines/time_stepper_test.o
+
+# target to build an object file
+engines/time_stepper_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/time_stepper_test.cpp.o
+.PHONY : engines/time_stepper_test.cpp.o
+
+engines/time_stepper_test.i: engines/time_stepper_test.cpp.i
+.PHONY : engines/time_stepper_test.i
+
+# target to preprocess a source file
+engines/time_stepper_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/time_stepper_test.cpp.i
+.PHONY : engines/time_stepper_test.cpp.i
+
+engines/time_stepper_test.s: engines/time_stepper_test.cpp.s
+.PHONY : engines/time_stepper_test.s
+
+# target to generate assembly for a file
+engines/time_stepper_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/time_stepper_test.cpp.s
+.PHONY : engines/time_stepper_test.cpp.s
+
+engines/two_grain_impact_test.o: engines/two_grain_impact_test.cpp.o
+.PHONY : engines/two_grain_impact_test.o
+
+# target to build an object file
+engines/two_grain_impact_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/two_grain_impact_test.cpp.o
+.PHONY : engines/two_grain_impact_test.cpp.o
+
+engines/two_grain_impact_test.i: engines/two_grain_impact_test.cpp.i
+.PHONY : engines/two_grain_impact_test.i
+
+# target to preprocess a source file
+engines/two_grain_impact_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/two_grain_impact_test.cpp.i
+.PHONY : engines/two_grain_impact_test.cpp.i
+
+engines/two_grain_impact_test.s: engines/two_grain_impact_test.cpp.s
+.PHONY : engines/two_grain_impact_test.s
+
+# target to generate assembly for a file
+engines/two_grain_impact_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/engines/two_grain_impact_test.cpp.s
+.PHONY : engines/two_grain_impact_test.cpp.s
+
+inflow/inflow_source_test.o: inflow/inflow_source_test.cpp.o
+.PHONY : inflow/inflow_source_test.o
+
+# target to build an object file
+inflow/inflow_source_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/inflow_source_test.cpp.o
+.PHONY : inflow/inflow_source_test.cpp.o
+
+inflow/inflow_source_test.i: inflow/inflow_source_test.cpp.i
+.PHONY : inflow/inflow_source_test.i
+
+# target to preprocess a source file
+inflow/inflow_source_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/inflow_source_test.cpp.i
+.PHONY : inflow/inflow_source_test.cpp.i
+
+inflow/inflow_source_test.s: inflow/inflow_source_test.cpp.s
+.PHONY : inflow/inflow_source_test.s
+
+# target to generate assembly for a file
+inflow/inflow_source_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/inflow_source_test.cpp.s
+.PHONY : inflow/inflow_source_test.cpp.s
+
+inflow/nozzle_geometry_test.o: inflow/nozzle_geometry_test.cpp.o
+.PHONY : inflow/nozzle_geometry_test.o
+
+# target to build an object file
+inflow/nozzle_geometry_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/nozzle_geometry_test.cpp.o
+.PHONY : inflow/nozzle_geometry_test.cpp.o
+
+inflow/nozzle_geometry_test.i: inflow/nozzle_geometry_test.cpp.i
+.PHONY : inflow/nozzle_geometry_test.i
+
+# target to preprocess a source file
+inflow/nozzle_geometry_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/nozzle_geometry_test.cpp.i
+.PHONY : inflow/nozzle_geometry_test.cpp.i
+
+inflow/nozzle_geometry_test.s: inflow/nozzle_geometry_test.cpp.s
+.PHONY : inflow/nozzle_geometry_test.s
+
+# target to generate assembly for a file
+inflow/nozzle_geometry_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/nozzle_geometry_test.cpp.s
+.PHONY : inflow/nozzle_geometry_test.cpp.s
+
+inflow/speed_test.o: inflow/speed_test.cpp.o
+.PHONY : inflow/speed_test.o
+
+# target to build an object file
+inflow/speed_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/speed_test.cpp.o
+.PHONY : inflow/speed_test.cpp.o
+
+inflow/speed_test.i: inflow/speed_test.cpp.i
+.PHONY : inflow/speed_test.i
+
+# target to preprocess a source file
+inflow/speed_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/speed_test.cpp.i
+.PHONY : inflow/speed_test.cpp.i
+
+inflow/speed_test.s: inflow/speed_test.cpp.s
+.PHONY : inflow/speed_test.s
+
+# target to generate assembly for a file
+inflow/speed_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/inflow/speed_test.cpp.s
+.PHONY : inflow/speed_test.cpp.s
+
+io/case_file_test.o: io/case_file_test.cpp.o
+.PHONY : io/case_file_test.o
+
+# target to build an object file
+io/case_file_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/io/case_file_test.cpp.o
+.PHONY : io/case_file_test.cpp.o
+
+io/case_file_test.i: io/case_file_test.cpp.i
+.PHONY : io/case_file_test.i
+
+# target to preprocess a source file
+io/case_file_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/io/case_file_test.cpp.i
+.PHONY : io/case_file_test.cpp.i
+
+io/case_file_test.s: io/case_file_test.cpp.s
+.PHONY : io/case_file_test.s
+
+# target to generate assembly for a file
+io/case_file_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/io/case_file_test.cpp.s
+.PHONY : io/case_file_test.cpp.s
+
+observe/measurements_test.o: observe/measurements_test.cpp.o
+.PHONY : observe/measurements_test.o
+
+# target to build an object file
+observe/measurements_test.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/observe/measurements_test.cpp.o
+.PHONY : observe/measurements_test.cpp.o
+
+observe/measurements_test.i: observe/measurements_test.cpp.i
+.PHONY : observe/measurements_test.i
+
+# target to preprocess a source file
+observe/measurements_test.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/observe/measurements_test.cpp.i
+.PHONY : observe/measurements_test.cpp.i
+
+observe/measurements_test.s: observe/measurements_test.cpp.s
+.PHONY : observe/measurements_test.s
+
+# target to generate assembly for a file
+observe/measurements_test.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/observe/measurements_test.cpp.s
+.PHONY : observe/measurements_test.cpp.s
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -136,6 +462,46 @@ help:
 	@echo "... edit_cache"
 	@echo "... rebuild_cache"
 	@echo "... test"
+	@echo "... dedstream_tests"
+	@echo "... contact/cundall_strack_test.o"
+	@echo "... contact/cundall_strack_test.i"
+	@echo "... contact/cundall_strack_test.s"
+	@echo "... contact/touch_time_test.o"
+	@echo "... contact/touch_time_test.i"
+	@echo "... contact/touch_time_test.s"
+	@echo "... core/grain_store_test.o"
+	@echo "... core/grain_store_test.i"
+	@echo "... core/grain_store_test.s"
+	@echo "... core/random_test.o"
+	@echo "... core/random_test.i"
+	@echo "... core/random_test.s"
+	@echo "... core/vec3_test.o"
+	@echo "... core/vec3_test.i"
+	@echo "... core/vec3_test.s"
+	@echo "... engines/reference_engine_test.o"
+	@echo "... engines/reference_engine_test.i"
+	@echo "... engines/reference_engine_test.s"
+	@echo "... engines/time_stepper_test.o"
+	@echo "... engines/time_stepper_test.i"
+	@echo "... engines/time_stepper_test.s"
+	@echo "... engines/two_grain_impact_test.o"
+	@echo "... engines/two_grain_impact_test.i"
+	@echo "... engines/two_grain_impact_test.s"
+	@echo "... inflow/inflow_source_test.o"
+	@echo "... inflow/inflow_source_test.i"
+	@echo "... inflow/inflow_source_test.s"
+	@echo "... inflow/nozzle_geometry_test.o"
+	@echo "... inflow/nozzle_geometry_test.i"
+	@echo "... inflow/nozzle_geometry_test.s"
+	@echo "... inflow/speed_test.o"
+	@echo "... inflow/speed_test.i"
+	@echo "... inflow/speed_test.s"
+	@echo "... io/case_file_test.o"
+	@echo "... io/case_file_test.i"
+	@echo "... io/case_file_test.s"
+	@echo "... observe/measurements_test.o"
+	@echo "... observe/measurements_test.i"
+	@echo "... observe/measurements_test.s"
 .PHONY : help
 
 

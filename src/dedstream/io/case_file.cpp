@@ -328,10 +328,9 @@ void check_consistency(const model::Case& c, const toml::table& t) {
 }  // namespace
 
 std::string short_number(double value) {
-    // fmt's "{}" is the shortest text that reads back to the same double.
-    std::string s = fmt::format("{}", value);
-    if (s.size() > 2 && s.ends_with(".0")) s.resize(s.size() - 2);
-    return s;
+    // Twelve significant digits hide the round-off of unit conversions
+    // (13e-3 m / 1e-3 = 12.999999999999998 mm is "13").
+    return fmt::format("{:.12g}", value);
 }
 
 toml::table parse_case_text(std::string_view text, std::string_view source_name) {

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The command line as a user meets it: exit codes, messages, outputs.
+# Usage: cli_test.sh path/to/dedstream
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0; passes=0
+check() {  # check NAME EXPECTED_RC PATTERN -- command...
+    local name=$1 want=$2 pattern=$3; shift 4
+    "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+    if [ "$rc" != "$want" ]; then
+        echo "FAIL $name: exit $rc, wanted $want"; cat "$tmp/err"; fails=$((fails+1)); return
+    fi
+    if [ -n "$pattern" ] && ! grep -q -E -- "$pattern" "$tmp/out" "$tmp/err"; then
+        echo "FAIL $name: output lacks /$pattern/"; cat "$tmp/out" "$tmp/err"; fails=$((fails+1)); return
+    fi
+    passes=$((passes+1))
+}
+py=/usr/bin/python3
+
+check unknown_key 2 'unknown key powder.radius ' -- "$bin" run --set powder.radius=3
+check wrong_type 2 'invalid value for nozzle.outlets: 4.5' -- "$bin" run --set nozzle.outlets=4.5
+check out_of_range 2 'invalid value for powder.radius_um: -5 \(allowed' -- "$bin" run --set powder.radius_um=-5
+check nan 2 'powder.radius_um: nan' -- "$bin" run --set powder.radius_um=nan
+check bad_set 2 'KEY=VALUE' -- "$bin" run --set powder.radius_um
+check missing_file 2 'no such file' -- "$bin" run "$tmp/nope.toml"
+printf '[powder]\nradius_um = 15\ngrains = = 3\n' >"$tmp/bad.toml"
+check malformed 2 'bad.toml:3' -- "$bin" run "$tmp/bad.toml"
+check bad_option 2 '' -- "$bin" run --frobnicate
+check collide_bad_b 2 'invalid value for --impact-parameter: 1.5' -- "$bin" collide --impact-parameter 1.5
+check collide_bad_material 2 'powder.friction_coefficient' -- "$bin" collide --set powder.friction_coefficient=-1
+
+# A bad case must leave no output directory that looks complete.
+check no_partial 2 '' -- "$bin" run --out "$tmp/bad_run" --set powder.grains=0
+[ -e "$tmp/bad_run/summary.json" ] && { echo "FAIL no_partial: summary.json written"; fails=$((fails+1)); }
+
+# --json: exactly one JSON object on stdout with the interface's keys.
+"$bin" run --json --quiet --set powder.grains=60 --set domain.standoffs_mm=[13,16.5,20] >"$tmp/run.json" 2>"$tmp/err"
+if $py - "$tmp/run.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ["grains", "seed", "engine", "collided_fraction", "contacts", "mean_rebound_deg",
+          "simulated_seconds", "wall_seconds"]:
+    assert k in d, k
+assert set(d["collided_fraction"]) == {"13", "16.5", "20"}, d["collided_fraction"]
+assert d["grains"] == 60 and d["engine"] == "reference"
+PY
+then passes=$((passes+1)); else echo "FAIL run_json"; cat "$tmp/run.json"; fails=$((fails+1)); fi
+
+# --out: summary.json, contacts.csv (with a header), case.toml that reads back.
+"$bin" run --quiet --out "$tmp/run" --write-inflow --set powder.grains=60 >/dev/null 2>&1
+for f in summary.json contacts.csv case.toml inflow.csv; do
+    [ -s "$tmp/run/$f" ] || { echo "FAIL out: $f missing"; fails=$((fails+1)); }
+done
+head -1 "$tmp/run/contacts.csv" | grep -q '^grain_i,grain_j,onset_time_s,x_m,y_m,z_m' && passes=$((passes+1)) ||
+    { echo "FAIL contacts header"; fails=$((fails+1)); }
+[ "$(wc -l <"$tmp/run/inflow.csv")" = 61 ] && passes=$((passes+1)) || { echo "FAIL inflow rows"; fails=$((fails+1)); }
+check case_reads_back 0 'collided fraction' -- "$bin" run --quiet "$tmp/run/case.toml"
+
+check human 0 'collided fraction within +13 mm' -- "$bin" run --quiet --set powder.grains=40
+check collide_json 0 '"deflection_deg"' -- "$bin" collide --json --impact-parameter 0.5
+check keys 0 'powder.radius_um' -- "$bin" keys
+
+echo "cli: $passes passed, $fails failed"
+[ "$fails" = 0 ]

@@ -1,0 +1,154 @@
+#include "dedstream/io/case_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/model/presets.hpp"
+
+using namespace dedstream;
+using namespace dedstream::io;
+
+namespace {
+model::Case with(std::initializer_list<std::string> sets) {
+    toml::table t;
+    for (const auto& s : sets) apply_override(t, s);
+    return build_case(t);
+}
+
+// Expects a CaseError whose message mentions every fragment.
+void expect_rejected(std::initializer_list<std::string> sets, std::initializer_list<std::string> fragments) {
+    try {
+        with(sets);
+        FAIL() << "accepted: " << *sets.begin();
+    } catch (const CaseError& e) {
+        const std::string msg = e.what();
+        for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << msg << "\n  lacks: " << f;
+    }
+}
+}  // namespace
+
+TEST(CaseFile, EmptyCaseIsThePapersDefault) {
+    const model::Case c = build_case(toml::table{});
+    EXPECT_EQ(c.nozzle.outlets, 4);
+    EXPECT_DOUBLE_EQ(c.nozzle.radial_offset_m, 4.54e-3);
+    EXPECT_DOUBLE_EQ(c.nozzle.inclination_rad, 19.25 * units::deg);
+    EXPECT_DOUBLE_EQ(c.powder.youngs_modulus_pa, 208e9);
+    EXPECT_DOUBLE_EQ(c.powder.radius_m, 15e-6);
+    EXPECT_EQ(c.powder.grains, 10000);
+    EXPECT_DOUBLE_EQ(c.process.carrier_gas_m3_s, 4 * units::litre_per_min);
+    EXPECT_DOUBLE_EQ(c.process.deposition_rate_kg_s, 50 * units::gram_per_min);
+    EXPECT_DOUBLE_EQ(c.process.dispersion_rad, 5 * units::deg);
+    EXPECT_EQ(c.process.insertion, model::InsertionTiming::regular);
+    EXPECT_EQ(c.run.seed, 1u);
+    ASSERT_EQ(c.domain.standoffs_m.size(), 2u);
+}
+
+TEST(CaseFile, OverridesReadTomlValuesAndBareWords) {
+    const model::Case c = with({"powder.radius_um=25", "process.dispersion=strong", "process.insertion=poisson",
+                                "domain.standoffs_mm=[13, 16.5, 20]", "process.speed_model=\"size-dependent\"",
+                                "run.timestep_factor=0.5", "process.dispersion=7.5"});
+    EXPECT_DOUBLE_EQ(c.powder.radius_m, 25e-6);
+    EXPECT_DOUBLE_EQ(c.process.dispersion_rad, 7.5 * units::deg);  // the later --set wins
+    EXPECT_EQ(c.process.insertion, model::InsertionTiming::poisson);
+    EXPECT_EQ(c.process.speed_model, model::SpeedModel::size_dependent);
+    ASSERT_EQ(c.domain.standoffs_m.size(), 3u);
+    EXPECT_DOUBLE_EQ(c.domain.standoffs_m[1], 16.5e-3);
+    EXPECT_DOUBLE_EQ(c.run.timestep_factor, 0.5);
+}
+
+TEST(CaseFile, PresetsFillTheirSectionAndExplicitKeysWin) {
+    const model::Case c = with({"powder.youngs_modulus_gpa=100", "powder.material=inconel718"});
+    EXPECT_DOUBLE_EQ(c.powder.youngs_modulus_pa, 100e9);
+    EXPECT_DOUBLE_EQ(c.powder.density_kg_m3, 8170);
+}
+
+TEST(CaseFile, WrittenCaseReadsBackIdentically) {
+    const model::Case c = with({"powder.radius_um=35", "process.dispersion=3.25", "domain.standoffs_mm=[5,20]",
+                                "run.seed=77", "nozzle.outlets=6"});
+    const model::Case back = build_case(parse_case_text(case_to_toml(c), "written"));
+    EXPECT_EQ(case_to_toml(back), case_to_toml(c));
+    EXPECT_DOUBLE_EQ(back.process.dispersion_rad, c.process.dispersion_rad);
+    EXPECT_EQ(back.run.seed, 77u);
+}
+
+TEST(CaseFile, RejectsUnknownKeysAndSectionsNamingThem) {
+    expect_rejected({"powder.radius=15"}, {"unknown key powder.radius", "radius_um"});
+    expect_rejected({"gas.flux=3"}, {"unknown section [gas]", "powder"});
+    expect_rejected({"radius_um=15"}, {"section.key"});
+    expect_rejected({"powder.radius_um"}, {"KEY=VALUE"});
+}
+
+TEST(CaseFile, RejectsWrongTypesNamingKeyValueAndAllowed) {
+    expect_rejected({"nozzle.outlets=4.5"}, {"nozzle.outlets", "4.5", "integer"});
+    expect_rejected({"powder.radius_um=fifteen"}, {"powder.radius_um", "\"fifteen\"", "micrometres"});
+    expect_rejected({"process.insertion=7"}, {"process.insertion", "7", "regular", "poisson"});
+    expect_rejected({"domain.standoffs_mm=13"}, {"domain.standoffs_mm", "13", "list"});
+    expect_rejected({"run.engine=warp"}, {"run.engine", "\"warp\"", "reference"});
+    expect_rejected({"process.dispersion=wide"}, {"process.dispersion", "\"wide\"", "medium"});
+    expect_rejected({"powder.material=steel"}, {"powder.material", "\"steel\"", "inconel718"});
+    expect_rejected({"nozzle.preset=coax8"}, {"nozzle.preset", "coax12v5"});
+}
+
+TEST(CaseFile, RejectsOutOfRangeAndNonFiniteValues) {
+    expect_rejected({"powder.radius_um=-5"}, {"powder.radius_um", "-5", "> 0"});
+    expect_rejected({"powder.radius_um=nan"}, {"powder.radius_um", "nan"});
+    expect_rejected({"process.carrier_gas_l_min=inf"}, {"process.carrier_gas_l_min", "inf"});
+    expect_rejected({"process.deposition_rate_g_min=0"}, {"process.deposition_rate_g_min", "0"});
+    expect_rejected({"powder.grains=0"}, {"powder.grains", "0"});
+    expect_rejected({"powder.poisson_ratio=0.7"}, {"powder.poisson_ratio", "0.7", "0.5"});
+    expect_rejected({"nozzle.inclination_deg=90"}, {"nozzle.inclination_deg", "90"});
+    expect_rejected({"process.dispersion=95"}, {"process.dispersion", "95"});
+    expect_rejected({"run.timestep_factor=1.5"}, {"run.timestep_factor", "1.5"});
+    expect_rejected({"run.timestep_factor=0"}, {"run.timestep_factor", "0"});
+    expect_rejected({"run.seed=-1"}, {"run.seed", "-1"});
+    expect_rejected({"domain.standoffs_mm=[]"}, {"domain.standoffs_mm", "non-empty"});
+    expect_rejected({"domain.standoffs_mm=[13, 13]"}, {"domain.standoffs_mm", "distinct"});
+    expect_rejected({"domain.standoffs_mm=[13, -2]"}, {"domain.standoffs_mm", "-2"});
+}
+
+TEST(CaseFile, RejectsInconsistentCombinations) {
+    expect_rejected({"powder.radius_um=800"}, {"powder.radius_um", "800", "outlet radius", "750"});
+    expect_rejected({"process.speed_model=size-dependent", "powder.radius_um=90"},
+                    {"powder.radius_um", "90", "size-dependent", "15 to 75"});
+    expect_rejected({"domain.standoffs_mm=[13, 25]"}, {"domain.standoffs_mm", "25", "domain.depth_mm"});
+    expect_rejected({"domain.half_width_mm=4"}, {"domain.half_width_mm", "4", "outlets"});
+}
+
+TEST(CaseFile, MalformedFileNamesItsLine) {
+    try {
+        parse_case_text("[powder]\nradius_um = 15\ngrains = = 3\n", "bad.toml");
+        FAIL();
+    } catch (const CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.toml:3"), std::string::npos) << e.what();
+    }
+}
+
+TEST(CaseFile, SectionThatIsNotATableIsRejected) {
+    EXPECT_THROW(build_case(parse_case_text("powder = 3\n", "x")), CaseError);
+}
+
+TEST(ShortNumber, WritesIntegersWithoutFractionAndOthersShortest) {
+    EXPECT_EQ(short_number(13.0), "13");
+    EXPECT_EQ(short_number(20.0), "20");
+    EXPECT_EQ(short_number(16.5), "16.5");
+    EXPECT_EQ(short_number(0.1), "0.1");
+    EXPECT_EQ(short_number(13e-3 / 1e-3), "13");
+}
+
+TEST(DocumentedKeys, CoverEveryKeyOfTheInterface) {
+    const auto keys = documented_keys();
+    for (const char* k : {"nozzle.preset", "nozzle.outlets", "nozzle.radial_offset_mm", "nozzle.outlet_diameter_mm",
+                          "nozzle.inclination_deg", "powder.material", "powder.youngs_modulus_gpa",
+                          "powder.poisson_ratio", "powder.density_kg_m3", "powder.friction_coefficient",
+                          "powder.radius_um", "powder.grains", "process.carrier_gas_l_min",
+                          "process.deposition_rate_g_min", "process.dispersion", "process.speed_model",
+                          "process.insertion", "domain.half_width_mm", "domain.depth_mm", "domain.standoffs_mm",
+                          "run.seed", "run.engine", "run.timestep_factor"}) {
+        bool found = false;
+        for (const auto& d : keys) found = found || d.key == k;
+        EXPECT_TRUE(found) << k;
+    }
+}
