@@ -166,6 +166,32 @@ dedstream_tests/fast:
 	$(MAKE) $(MAKESILENT) -f tests/CMakeFiles/dedstream_tests.dir/build.make tests/CMakeFiles/dedstream_tests.dir/build
 .PHONY : dedstream_tests/fast
 
+#=============================================================================
+# Target rules for targets named engine_throughput
+
+# Build rule for target.
+engine_throughput: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 engine_throughput
+.PHONY : engine_throughput
+
+# fast build rule for target.
+engine_throughput/fast:
+	$(MAKE) $(MAKESILENT) -f bench/CMakeFiles/engine_throughput.dir/build.make bench/CMakeFiles/engine_throughput.dir/build
+.PHONY : engine_throughput/fast
+
+#=============================================================================
+# Target rules for targets named kernels_bench
+
+# Build rule for target.
+kernels_bench: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 kernels_bench
+.PHONY : kernels_bench
+
+# fast build rule for target.
+kernels_bench/fast:
+	$(MAKE) $(MAKESILENT) -f bench/CMakeFiles/kernels_bench.dir/build.make bench/CMakeFiles/kernels_bench.dir/build
+.PHONY : kernels_bench/fast
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -178,6 +204,8 @@ help:
 	@echo "... dedstream"
 	@echo "... dedstream_lib"
 	@echo "... dedstream_tests"
+	@echo "... engine_throughput"
+	@echo "... kernels_bench"
 .PHONY : help
 
 

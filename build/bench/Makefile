@@ -127,6 +127,82 @@ depend:
 	cd /work/main/build && $(CMAKE_COMMAND) -S$(CMAKE_SOURCE_DIR) -B$(CMAKE_BINARY_DIR) --check-build-system CMakeFiles/Makefile.cmake 1
 .PHONY : depend
 
+# Convenience name for target.
+bench/CMakeFiles/engine_throughput.dir/rule:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 bench/CMakeFiles/engine_throughput.dir/rule
+.PHONY : bench/CMakeFiles/engine_throughput.dir/rule
+
+# Convenience name for target.
+engine_throughput: bench/CMakeFiles/engine_throughput.dir/rule
+.PHONY : engine_throughput
+
+# fast build rule for target.
+engine_throughput/fast:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/engine_throughput.dir/build.make bench/CMakeFiles/engine_throughput.dir/build
+.PHONY : engine_throughput/fast
+
+# Convenience name for target.
+bench/CMakeFiles/kernels_bench.dir/rule:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 bench/CMakeFiles/kernels_bench.dir/rule
+.PHONY : bench/CMakeFiles/kernels_bench.dir/rule
+
+# Convenience name for target.
+kernels_bench: bench/CMakeFiles/kernels_bench.dir/rule
+.PHONY : kernels_bench
+
+# fast build rule for target.
+kernels_bench/fast:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/kernels_bench.dir/build.make bench/CMakeFiles/kernels_bench.dir/build
+.PHONY : kernels_bench/fast
+
+engine_throughput.o: engine_throughput.cpp.o
+.PHONY : engine_throughput.o
+
+# target to build an object file
+engine_throughput.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/engine_throughput.dir/build.make bench/CMakeFiles/engine_throughput.dir/engine_throughput.cpp.o
+.PHONY : engine_throughput.cpp.o
+
+engine_throughput.i: engine_throughput.cpp.i
+.PHONY : engine_throughput.i
+
+# target to preprocess a source file
+engine_throughput.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/engine_throughput.dir/build.make bench/CMakeFiles/engine_throughput.dir/engine_throughput.cpp.i
+.PHONY : engine_throughput.cpp.i
+
+engine_throughput.s: engine_throughput.cpp.s
+.PHONY : engine_throughput.s
+
+# target to generate assembly for a file
+engine_throughput.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/engine_throughput.dir/build.make bench/CMakeFiles/engine_throughput.dir/engine_throughput.cpp.s
+.PHONY : engine_throughput.cpp.s
+
+kernels_bench.o: kernels_bench.cpp.o
+.PHONY : kernels_bench.o
+
+# target to build an object file
+kernels_bench.cpp.o:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/kernels_bench.dir/build.make bench/CMakeFiles/kernels_bench.dir/kernels_bench.cpp.o
+.PHONY : kernels_bench.cpp.o
+
+kernels_bench.i: kernels_bench.cpp.i
+.PHONY : kernels_bench.i
+
+# target to preprocess a source file
+kernels_bench.cpp.i:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/kernels_bench.dir/build.make bench/CMakeFiles/kernels_bench.dir/kernels_bench.cpp.i
+.PHONY : kernels_bench.cpp.i
+
+kernels_bench.s: kernels_bench.cpp.s
+.PHONY : kernels_bench.s
+
+# target to generate assembly for a file
+kernels_bench.cpp.s:
+	cd /work/main/build && $(MAKE) $(MAKESILENT) -f bench/CMakeFiles/kernels_bench.dir/build.make bench/CMakeFiles/kernels_bench.dir/kernels_bench.cpp.s
+.PHONY : kernels_bench.cpp.s
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -136,6 +212,14 @@ help:
 	@echo "... edit_cache"
 	@echo "... rebuild_cache"
 	@echo "... test"
+	@echo "... engine_throughput"
+	@echo "... kernels_bench"
+	@echo "... engine_throughput.o"
+	@echo "... engine_throughput.i"
+	@echo "... engine_throughput.s"
+	@echo "... kernels_bench.o"
+	@echo "... kernels_bench.i"
+	@echo "... kernels_bench.s"
 .PHONY : help
 
 

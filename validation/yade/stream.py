@@ -216,7 +216,7 @@ def main():
                 else:
                     rec['ended_by'] = 'removal'
         if st['next'] >= ninflow and nfl == 0:
-            O.pause()
+            st["done_at"] = O.iter
 
     lim = DomainLimiter(lo=(-hw, -hw, -margin), hi=(hw, hw, depth), iterPeriod=1, initRun=True, label='lim')
     ins = PyRunner(command='inserter()', iterPeriod=1, initRun=True, label='ins')

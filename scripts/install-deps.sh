@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs dedstream's build and run dependencies from Debian's archive.
+# Idempotent: does nothing (and needs no network) when all are present.
+set -euo pipefail
+packages=(
+  cmake g++ make                  # build
+  libtomlplusplus-dev             # case files (TOML)
+  libcli11-dev                    # command line
+  libfmt-dev                      # formatting
+  nlohmann-json3-dev              # JSON summaries
+  libgtest-dev                    # unit tests
+  libbenchmark-dev                # micro-benchmarks (bench/)
+  python3-numpy python3-scipy python3-matplotlib  # figures (KDE, plots)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
