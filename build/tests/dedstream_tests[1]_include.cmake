@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build/tests/dedstream_tests[1]_tests.cmake")
-  include("/work/main/build/tests/dedstream_tests[1]_tests.cmake")
-else()
-  add_test(dedstream_tests_NOT_BUILT dedstream_tests_NOT_BUILT)
-endif()
