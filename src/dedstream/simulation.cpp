@@ -12,7 +12,10 @@ namespace dedstream {
 RunResult run_case(const model::Case& c, const RunOptions& options) {
     observe::ObserverList observers;
     observe::ContactLog log;
-    observe::CollidedFraction fractions(c.domain.standoffs_m, c.powder.grains);
+    inflow::SourceSupply own_supply(c);
+    inflow::GrainSupply& supply = options.supply ? *options.supply : own_supply;
+    const std::int64_t grains = supply.total();
+    observe::CollidedFraction fractions(c.domain.standoffs_m, grains);
     observe::ReboundAngles rebounds;
     observers.add(fractions);
     observers.add(rebounds);
@@ -22,12 +25,13 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     auto engine = engines::make_engine(c.run.engine);
     const auto start = std::chrono::steady_clock::now();
     RunResult r;
-    r.stats = engine->run(c, observers, options.progress);
+    r.stats = engine->run(c, supply, observers, options.progress);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     r.case_ = c;
     r.engine = engine->name();
-    const double G = static_cast<double>(c.powder.grains);
+    const double G = static_cast<double>(grains);
+    r.case_.powder.grains = grains;
     for (std::size_t s = 0; s < c.domain.standoffs_m.size(); ++s) {
         StandoffResult out;
         out.standoff_m = c.domain.standoffs_m[s];

@@ -37,6 +37,7 @@ struct RunOptions {
     bool keep_contacts = true;
     engines::ProgressSink* progress = nullptr;
     observe::Observer* extra_observer = nullptr;  // e.g. a density-map sampler
+    inflow::GrainSupply* supply = nullptr;         // grains from elsewhere than the case's inflow
 };
 
 RunResult run_case(const model::Case& c, const RunOptions& options = {});

@@ -15,24 +15,27 @@ Conventions (shared with the C++ engine):
   * z points down, gravity (0,0,+g), g = 9.81 by default.
   * dt = f * r_min * sqrt(rho/E), r_min over the inflow file; step k has time t_k = k dt.
   * Step k, in this order:
-      1. DomainLimiter removes every grain whose centre is outside
+      1. (Python, between steps) every grain with time_s in (t_{k-1}, t_k] (step 0:
+         time_s <= 0) is inserted at x + v tau + g tau^2/2 with velocity
+         v + g (tau - dt/2), tau = t_k - time_s (YADE's velocity is the leapfrog
+         half-step velocity: free flight is then an exact parabola);
+      2. DomainLimiter removes every grain whose centre is outside
          |x|<=hw, |y|<=hw, -margin<=z<=depth (positions x_k, i.e. after step k-1);
-      2. every grain with time_s in (t_{k-1}, t_k] (step 0: time_s <= 0) is inserted at
-         x + v tau + g tau^2/2 with velocity v + g (tau - dt/2), tau = t_k - time_s
-         (YADE's velocity is the leapfrog half-step velocity: free flight is then an
-         exact parabola);
-      3. forces (ForceResetter, InsertionSortCollider, InteractionLoop);
-      4. contact bookkeeping (a PyRunner placed between InteractionLoop and Newton);
-      5. NewtonIntegrator(damping=0, gravity=(0,0,g)).
+      3. ForceResetter, InsertionSortCollider, InteractionLoop;
+      4. NewtonIntegrator(damping=0, gravity=(0,0,g));
+      5. (Python, after O.step()) contact bookkeeping for step k.
   * A contact starts at the step k_on at which a real interaction (positive
     penetration) first exists; its time is t_{k_on} = k_on dt and its location the
-    ScGeom contactPoint at that step.  It ends at the step k_end at which the
-    interaction is no longer real (YADE erases it in the step whose penetration is
-    negative, so k_end - k_on = number of steps with positive penetration).
-  * Velocity "before" = the grain's velocity read at step k_on before Newton, i.e. the
+    ScGeom contactPoint at that step (computed from the positions x_{k_on}).  It
+    ends at the step k_end at which the interaction is no longer real (YADE erases
+    it in the first step whose penetration is negative, so k_end - k_on = number of
+    steps with positive penetration).
+  * Velocity "before" = the grain's velocity at step k_on before Newton, i.e. the
     half-step velocity v(t_{k_on} - dt/2), untouched by this contact's force;
-    velocity "after" = the velocity read at step k_end before Newton, v(t_{k_end} - dt/2),
-    which contains the whole contact impulse.  Rebound angle = angle between the two.
+    velocity "after" = the velocity at step k_end before Newton, v(t_{k_end} - dt/2),
+    which holds the whole contact impulse.  Both are recovered after O.step() as
+    v - dt (F/m + g) with F = O.forces.f(id) of that step.  Rebound angle = the
+    angle between the two.
   * A contact still open when one grain is removed, or at the end of the run, has
     no rebound angle (empty in contacts.csv, excluded from the mean).
 
@@ -50,7 +53,7 @@ from yade import O
 from yade.utils import sphere
 from yade.wrapper import (FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, PyRunner, DomainLimiter)
+                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator, DomainLimiter)
 from yade.minieigenHP import Vector3
 
 
@@ -123,33 +126,22 @@ def main():
     mat = FrictMat(young=E, poisson=nu, density=rho, frictionAngle=math.atan(mu))
     O.materials.append(mat)
 
-    st = {
-        'next': 0,  # index into inflow of the next grain to insert
-        'inserted': 0,
-        'grain_steps': 0,
-        'max_in_flight': 0,
-    }
     grain_of = {}  # YADE body id -> inflow grain number
     born = {}  # YADE body id -> insertion step
     active = {}  # (id1,id2) -> contact record (open contacts)
     finished = []  # all contact records, in onset order
     ninflow = len(inflow)
+    gvec = Vector3(0, 0, g)
 
-    def due_step(t):
-        """smallest k with t <= k*dt (the step whose interval (t_{k-1},t_k] holds t); >= 0."""
-        if t <= 0:
-            return 0
-        k = int(math.ceil(t / dt))
-        while k * dt < t:
-            k += 1
-        while k > 0 and (k - 1) * dt >= t:
-            k -= 1
-        return k
+    def vel_before_newton(bid):
+        """velocity of body bid as it was before this step's NewtonIntegrator: v - dt (F/m + g)."""
+        b = O.bodies[bid]
+        return b.state.vel - (O.forces.f(bid) / b.state.mass + gvec) * dt
 
-    def inserter():
-        k = O.iter
+    def insert_due(k):
+        """insert every grain with time_s <= t_k not inserted yet (i.e. in (t_{k-1}, t_k])."""
         tk = k * dt
-        i = st['next']
+        i = st_next[0]
         while i < ninflow and inflow[i][1] <= tk:
             gr, t0, _outl, x, y, z, vx, vy, vz, r = inflow[i]
             tau = tk - t0
@@ -159,105 +151,98 @@ def main():
             grain_of[bid] = gr
             born[bid] = k
             i += 1
-        st['inserted'] += i - st['next']
-        st['next'] = i
-        if i < ninflow:
-            ins.iterPeriod = max(1, due_step(inflow[i][1]) - k)
-        else:
-            ins.dead = True
+        st_next[0] = i
+        return inflow[i][1] if i < ninflow else float('inf')
 
-    def watcher():
-        k = O.iter
-        nfl = st['inserted'] - lim.nDeleted
-        st['grain_steps'] += nfl
-        if nfl > st['max_in_flight']:
-            st['max_in_flight'] = nfl
-        if active or O.interactions.countReal():
-            cur = set()
-            for I in O.interactions.all(True):
-                key = (I.id1, I.id2)
-                cur.add(key)
-                if key not in active:
-                    b1, b2 = O.bodies[I.id1], O.bodies[I.id2]
-                    g1, g2 = grain_of[I.id1], grain_of[I.id2]
-                    v1, v2 = Vector3(b1.state.vel), Vector3(b2.state.vel)
-                    if g1 > g2:  # order the record by grain number
-                        g1, g2, v1, v2 = g2, g1, v2, v1
-                        swapped = True
-                    else:
-                        swapped = False
-                    cp = I.geom.contactPoint
-                    rec = {
-                        'grain1': g1, 'grain2': g2, 'swapped': swapped,
-                        'onset_step': k, 'onset_time_s': k * dt,
-                        'x': cp[0], 'y': cp[1], 'z': cp[2],
-                        'penetration_onset_m': I.geom.penetrationDepth,
-                        'insertion_overlap': (born[I.id1] == k or born[I.id2] == k),
-                        'v1_before': v1, 'v2_before': v2,
-                        'end_step': None, 'ended_by': None,
-                        'v1_after': None, 'v2_after': None,
-                        'rebound1_deg': float('nan'), 'rebound2_deg': float('nan'),
-                    }
-                    active[key] = rec
-                    finished.append(rec)
-            for key in [kk for kk in active if kk not in cur]:
-                rec = active.pop(key)
-                rec['end_step'] = k
-                i1, i2 = key
-                bo1, bo2 = O.bodies[i1], O.bodies[i2]
-                if bo1 is not None and bo2 is not None:
-                    va, vb = Vector3(bo1.state.vel), Vector3(bo2.state.vel)
-                    if rec['swapped']:
-                        va, vb = vb, va
-                    rec['v1_after'], rec['v2_after'] = va, vb
-                    rec['rebound1_deg'] = ang_deg(rec['v1_before'], va)
-                    rec['rebound2_deg'] = ang_deg(rec['v2_before'], vb)
-                    rec['ended_by'] = 'separation'
-                else:
-                    rec['ended_by'] = 'removal'
-        if st['next'] >= ninflow and nfl == 0:
-            st["done_at"] = O.iter
+    def bookkeeping(k):
+        """called after step k: open new contacts, close vanished ones."""
+        cur = set()
+        for I in O.interactions.all(True):
+            key = (I.id1, I.id2)
+            cur.add(key)
+            if key in active:
+                continue
+            g1, g2 = grain_of[I.id1], grain_of[I.id2]
+            v1, v2 = vel_before_newton(I.id1), vel_before_newton(I.id2)
+            swapped = g1 > g2  # order the record by grain number
+            if swapped:
+                g1, g2, v1, v2 = g2, g1, v2, v1
+            cp = I.geom.contactPoint
+            rec = {
+                'grain1': g1, 'grain2': g2, 'swapped': swapped,
+                'onset_step': k, 'onset_time_s': k * dt,
+                'x': cp[0], 'y': cp[1], 'z': cp[2],
+                'penetration_onset_m': I.geom.penetrationDepth,
+                'insertion_overlap': (born[I.id1] == k or born[I.id2] == k),
+                'v1_before': v1, 'v2_before': v2,
+                'end_step': None, 'ended_by': None,
+                'v1_after': None, 'v2_after': None,
+                'rebound1_deg': float('nan'), 'rebound2_deg': float('nan'),
+            }
+            active[key] = rec
+            finished.append(rec)
+        for key in [kk for kk in active if kk not in cur]:
+            rec = active.pop(key)
+            rec['end_step'] = k
+            i1, i2 = key
+            if O.bodies[i1] is not None and O.bodies[i2] is not None:
+                va, vb = vel_before_newton(i1), vel_before_newton(i2)
+                if rec['swapped']:
+                    va, vb = vb, va
+                rec['v1_after'], rec['v2_after'] = va, vb
+                rec['rebound1_deg'] = ang_deg(rec['v1_before'], va)
+                rec['rebound2_deg'] = ang_deg(rec['v2_before'], vb)
+                rec['ended_by'] = 'separation'
+            else:
+                rec['ended_by'] = 'removal'
 
+    # DomainLimiter is C++ and cheap; NOTE: in YADE 2023.02a it aborts the process
+    # ("PyThreadState_Get ... GIL is released") when it deletes a body during O.run();
+    # it is safe with O.step() from the main thread, which is why this script drives the
+    # steps itself.  PyRunner is avoided too: each call costs ~50 us.
     lim = DomainLimiter(lo=(-hw, -hw, -margin), hi=(hw, hw, depth), iterPeriod=1, initRun=True, label='lim')
-    ins = PyRunner(command='inserter()', iterPeriod=1, initRun=True, label='ins')
-    watch = PyRunner(command='watcher()', iterPeriod=1, initRun=True, label='watch')
     collider = InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=a.verlet_factor * rmin, label='collider')
     O.engines = [
         lim,
-        ins,
         ForceResetter(),
         collider,
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
                         [Law2_ScGeom_FrictPhys_CundallStrack()]),
-        watch,
         NewtonIntegrator(damping=0.0, gravity=(0, 0, g)),
     ]
-    # the PyRunners execute their command in the global namespace of the script run by yade
-    import builtins
-    builtins.inserter = inserter
-    builtins.watcher = watcher
     O.dt = dt
     if a.timing:
         O.timingEnabled = True
-    # the first grain may be due only at a later step
-    ins.iterPeriod = max(1, due_step(inflow[0][1]))
-    if due_step(inflow[0][1]) > 0:
-        ins.initRun = False
 
+    st_next = [0]
+    grain_steps = 0
+    max_in_flight = 0
+    next_t = inflow[0][1]
+    countReal = O.interactions.countReal
+    step = O.step
     t0 = time.time()
+    report = a.chunk
+    cap = a.max_steps if a.max_steps else None
     while True:
-        n = a.chunk
-        if a.max_steps:
-            n = min(n, a.max_steps - O.iter)
-            if n <= 0:
-                break
-        O.run(n, True)
-        if not a.quiet:
-            sys.stderr.write('step %d  t=%.6e s  inserted %d/%d  in flight %d  contacts %d  wall %.1f s\n' %
-                             (O.iter, O.iter * dt, st['inserted'], ninflow, st['inserted'] - lim.nDeleted,
-                              len(finished), time.time() - t0))
-        if st['next'] >= ninflow and st['inserted'] - lim.nDeleted == 0:
+        k = O.iter  # the step about to run
+        if next_t <= k * dt:
+            next_t = insert_due(k)
+        step()
+        nfl = st_next[0] - lim.nDeleted  # grains in flight during step k (after its limiter ran)
+        grain_steps += nfl
+        if nfl > max_in_flight:
+            max_in_flight = nfl
+        if active or countReal():
+            bookkeeping(k)
+        if nfl == 0 and st_next[0] >= ninflow:
             break
+        if cap is not None and O.iter >= cap:
+            break
+        if k + 1 >= report:
+            report += a.chunk
+            if not a.quiet:
+                sys.stderr.write('step %d  t=%.6e s  inserted %d/%d  in flight %d  contacts %d  wall %.1f s\n' %
+                                 (O.iter, O.iter * dt, st_next[0], ninflow, nfl, len(finished), time.time() - t0))
     wall = time.time() - t0
     steps = O.iter
     for rec in active.values():
@@ -310,11 +295,11 @@ def main():
         'timestep_factor': a.timestep_factor,
         'steps': steps,
         'grains_removed': lim.nDeleted,
-        'grain_steps': st['grain_steps'],
-        'max_in_flight': st['max_in_flight'],
+        'grain_steps': grain_steps,
+        'max_in_flight': max_in_flight,
         'wall_seconds': wall,
         'wall_seconds_per_step': wall / max(1, steps),
-        'wall_seconds_per_grain_step': wall / max(1, st['grain_steps']),
+        'wall_seconds_per_grain_step': wall / max(1, grain_steps),
         'collider_runs': collider.numAction,
         'verlet_dist_m': collider.verletDist,
         'gravity': g,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "dedstream/engines/domain_box.hpp"
+#include "dedstream/engines/fast_engine.hpp"
 #include "dedstream/engines/reference_engine.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
 
@@ -12,6 +13,8 @@ std::unique_ptr<Engine> make_engine(model::EngineKind kind) {
     switch (kind) {
         case model::EngineKind::reference:
             return std::make_unique<ReferenceEngine>();
+        case model::EngineKind::fast:
+            return std::make_unique<FastEngine>();
     }
     return nullptr;
 }
@@ -19,10 +22,6 @@ std::unique_ptr<Engine> make_engine(model::EngineKind kind) {
 double time_step_s(const model::Case& c) {
     const double r_min = c.powder.radius_m;  // monodisperse
     return c.run.timestep_factor * r_min * std::sqrt(c.powder.density_kg_m3 / c.powder.youngs_modulus_pa);
-}
-
-DomainBox DomainBox::of(const model::Case& c) {
-    return {c.domain.half_width_m, -inflow::inlet_margin_m(c.nozzle, c.powder.radius_m), c.domain.depth_m};
 }
 
 }  // namespace dedstream::engines

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/observe/events.hpp"
 
@@ -19,6 +20,7 @@ struct RunStats {
     std::int64_t grains_left = 0;
     std::int64_t insertion_redraws = 0;  // positions redrawn because a real grain was in the way
     std::int64_t neighbour_rebuilds = 0;
+    std::int64_t events = 0;             // events processed (event-driven engines)
 };
 
 // Receives progress from long runs; called from the engine's thread.
@@ -33,7 +35,13 @@ class Engine {
 public:
     virtual ~Engine() = default;
     virtual std::string name() const = 0;
-    virtual RunStats run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) = 0;
+    // Runs the case with grains from `supply` (normally the case's own inflow).
+    virtual RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
+                         ProgressSink* progress) = 0;
+    RunStats run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) {
+        inflow::SourceSupply supply(c);
+        return run(c, supply, observer, progress);
+    }
 };
 
 std::unique_ptr<Engine> make_engine(model::EngineKind kind);

@@ -7,6 +7,7 @@
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/engines/domain_box.hpp"
+#include "dedstream/engines/grid_time.hpp"
 #include "dedstream/engines/time_stepper.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 
@@ -29,7 +30,7 @@ StepperConfig stepper_config(const model::Case& c) {
 // Places a grain that entered at time g.time_s into the stepper at its current
 // step: carried ballistically from the disc to t_k, with the half-step velocity
 // that makes the subsequent leapfrog drift the exact parabola.
-void insert_grain(TimeStepper& stepper, inflow::InflowSource& source, inflow::InflowGrain& g, observe::Observer& obs,
+void insert_grain(TimeStepper& stepper, inflow::GrainSupply& source, inflow::InflowGrain& g, observe::Observer& obs,
                   RunStats& stats) {
     const Vec3 gravity{0.0, 0.0, standard_gravity_m_s2};
     const double dt = stepper.timestep_s();
@@ -47,29 +48,14 @@ void insert_grain(TimeStepper& stepper, inflow::InflowSource& source, inflow::In
     ++stats.grains_inserted;
 }
 
-void remove_escaped(TimeStepper& stepper, const DomainBox& box, observe::Observer& obs, RunStats& stats,
-                    std::vector<std::size_t>& scratch) {
-    const GrainStore& g = stepper.grains();
-    scratch.clear();
-    for (std::size_t i = 0; i < g.size(); ++i)
-        if (!box.contains(g.position(i)) && g.alive[i]) scratch.push_back(i);
-    for (std::size_t slot : scratch) {
-        const std::int64_t id = g.id[slot];
-        const Vec3 p = g.position(slot), v = g.velocity(slot);
-        stepper.remove_grain(slot);
-        obs.on_grain_left(id, stepper.time_s(), p, v);
-        ++stats.grains_left;
-    }
-}
-
 }  // namespace
 
-RunStats ReferenceEngine::run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) {
+RunStats ReferenceEngine::run(const model::Case& c, inflow::GrainSupply& source, observe::Observer& observer,
+                              ProgressSink* progress) {
     RunStats stats;
     const StepperConfig config = stepper_config(c);
     stats.timestep_s = config.timestep_s;
     TimeStepper stepper(config, observer);
-    inflow::InflowSource source(c);
     const DomainBox box = DomainBox::of(c);
     std::optional<inflow::InflowGrain> pending = source.next();
     std::vector<std::size_t> scratch;
@@ -84,13 +70,13 @@ RunStats ReferenceEngine::run(const model::Case& c, observe::Observer& observer,
         if (stepper.grains_in_flight() == 0) {
             if (!pending) break;
             // Nothing in flight: jump straight to the step of the next entry.
-            stepper.skip_to_step(static_cast<std::int64_t>(std::ceil(pending->time_s / config.timestep_s)));
+            stepper.skip_to_step(first_step_at_or_after(pending->time_s, config.timestep_s));
             continue;
         }
         stats.grain_steps += static_cast<std::int64_t>(stepper.grains_in_flight());
         stepper.step();
         ++stats.steps;
-        remove_escaped(stepper, box, observer, stats, scratch);
+        stats.grains_left += remove_escaped_grains(stepper, box, observer, scratch);
         if (progress && (stats.steps & 4095) == 0)
             progress->update(static_cast<double>(stats.grains_left) / total, stepper.time_s());
     }

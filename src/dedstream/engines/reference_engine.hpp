@@ -9,7 +9,9 @@ namespace dedstream::engines {
 class ReferenceEngine final : public Engine {
 public:
     std::string name() const override { return "reference"; }
-    RunStats run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) override;
+    using Engine::run;
+    RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
+                 ProgressSink* progress) override;
 };
 
 }  // namespace dedstream::engines

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "dedstream/contact/touch_time.hpp"
 
@@ -93,7 +94,25 @@ void TimeStepper::step() {
 }
 
 void TimeStepper::skip_to_step(std::int64_t step) {
-    step_ = std::max(step_ + 1, step);  // always advance, even if rounding put `step` at the current one
+    step_ = std::max(step_, step);
+}
+
+std::optional<std::size_t> TimeStepper::slot_of_grain(std::int64_t grain) const {
+    const auto it = slot_of_grain_.find(grain);
+    if (it == slot_of_grain_.end() || !store_.alive[it->second]) return std::nullopt;
+    return it->second;
+}
+
+std::vector<std::int64_t> TimeStepper::grains_without_contacts() const {
+    std::vector<std::uint8_t> touching(store_.size(), 0);
+    for (const ActiveContact& c : contacts_) {
+        touching[slot_of(c.grain_i)] = 1;
+        touching[slot_of(c.grain_j)] = 1;
+    }
+    std::vector<std::int64_t> out;
+    for (std::size_t s = 0; s < store_.size(); ++s)
+        if (store_.alive[s] && !touching[s]) out.push_back(store_.id[s]);
+    return out;
 }
 
 void TimeStepper::compute_contact_forces() {
@@ -110,6 +129,9 @@ void TimeStepper::compute_contact_forces() {
 }
 
 void TimeStepper::handle_overlap(std::size_t a, std::size_t b) {
+    // The lower grain id is always "i": records and the contact normal do not
+    // depend on the order in which grains reached the stepper.
+    if (store_.id[a] > store_.id[b]) std::swap(a, b);
     const std::uint64_t key = pair_key(store_.id[a], store_.id[b]);
     auto found = contact_index_.find(key);
     const Vec3 xa = store_.position(a), xb = store_.position(b);

@@ -12,6 +12,7 @@
 // Between contacts this is the exact parabola: with v stored at half steps,
 // x_{k+1} = x_k + v(t_k + dt/2) dt holds exactly for uniform gravity.
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -54,6 +55,10 @@ public:
     void step();
     // Jumps to a later step without integrating: only valid with no grain in flight.
     void skip_to_step(std::int64_t step);
+    // The slot of a grain in flight, if it is here.
+    std::optional<std::size_t> slot_of_grain(std::int64_t grain) const;
+    // Grains in flight that are in no contact (after the last step's force loop).
+    std::vector<std::int64_t> grains_without_contacts() const;
 
 private:
     struct ActiveContact {

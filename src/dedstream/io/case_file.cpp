@@ -249,11 +249,15 @@ const std::vector<KeySpec>& key_table() {
              c.run.seed = static_cast<std::uint64_t>(n);
          },
          [](const Case& c) { return std::to_string(c.run.seed); }},
-        {"run.engine", "\"reference\" (time-stepped, as YADE)",
+        {"run.engine", "\"fast\" (exact free flight, steps only in contacts) or \"reference\" (every step, as YADE)",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              const std::string s = as_string(key, v, allowed);
-             if (s != "reference") reject(key, v, allowed);
-             c.run.engine = model::EngineKind::reference;
+             if (s == "reference")
+                 c.run.engine = model::EngineKind::reference;
+             else if (s == "fast")
+                 c.run.engine = model::EngineKind::fast;
+             else
+                 reject(key, v, allowed);
          },
          [](const Case& c) { return q(model::to_string(c.run.engine)); }},
         {"run.timestep_factor", "a number, 0 < value <= 1 (dt = f r_min sqrt(rho/E); 1 is the paper's)",

@@ -74,6 +74,7 @@ nlohmann::ordered_json summary_json(const RunResult& r) {
     j["grain_steps"] = r.stats.grain_steps;
     j["grain_steps_per_second"] = r.wall_seconds > 0 ? r.stats.grain_steps / r.wall_seconds : 0.0;
     j["insertion_redraws"] = r.stats.insertion_redraws;
+    j["events"] = r.stats.events;
     j["grain_speed_m_s"] = r.grain_speed_m_s;
     j["insertion_rate_per_s"] = r.insertion_rate_per_s;
     j["focus_depth_mm"] = inflow::focus_depth_m(c.nozzle) / units::mm;

@@ -47,7 +47,7 @@ struct Domain {
     std::vector<double> standoffs_m = {13e-3, 20e-3};
 };
 
-enum class EngineKind { reference };
+enum class EngineKind { reference, fast };
 
 struct RunSettings {
     std::uint64_t seed = 1;

@@ -63,6 +63,6 @@ std::string to_string(SpeedModel m) {
     return m == SpeedModel::size_independent ? "size-independent" : "size-dependent";
 }
 std::string to_string(InsertionTiming t) { return t == InsertionTiming::regular ? "regular" : "poisson"; }
-std::string to_string(EngineKind) { return "reference"; }
+std::string to_string(EngineKind e) { return e == EngineKind::reference ? "reference" : "fast"; }
 
 }  // namespace dedstream::model

@@ -38,6 +38,10 @@ public:
     virtual void on_contact_ended(const ContactRecord& /*complete*/) {}
     virtual void on_grain_left(std::int64_t /*grain*/, double /*time_s*/, const Vec3& /*position*/,
                                const Vec3& /*velocity*/) {}
+    // An event-driven engine puts a grain into free flight (on entry, or when
+    // its contacts end): its state at that instant defines its parabola.
+    virtual void on_free_flight(std::int64_t /*grain*/, double /*time_s*/, const Vec3& /*position*/,
+                                const Vec3& /*velocity*/) {}
 };
 
 // Fans one event stream out to several observers, in order.
@@ -55,6 +59,9 @@ public:
     }
     void on_grain_left(std::int64_t g, double t, const Vec3& p, const Vec3& v) override {
         for (auto* o : observers_) o->on_grain_left(g, t, p, v);
+    }
+    void on_free_flight(std::int64_t g, double t, const Vec3& p, const Vec3& v) override {
+        for (auto* o : observers_) o->on_free_flight(g, t, p, v);
     }
 
 private:

@@ -1,0 +1,52 @@
+#include "dedstream/engines/falling_frame_grid.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace dedstream::engines {
+
+FallingFrameGrid::FallingFrameGrid(double cell_size_m, std::size_t bucket_hint, std::size_t max_grains)
+    : cell_(cell_size_m),
+      next_(max_grains, -1),
+      prev_(max_grains, -1),
+      key_(max_grains, 0),
+      cell_of_grain_(max_grains) {
+    const std::size_t buckets = std::bit_ceil(std::clamp<std::size_t>(bucket_hint, 1024, std::size_t{1} << 24));
+    shift_ = 64 - std::countr_zero(buckets);
+    head_.assign(buckets, -1);
+}
+
+void FallingFrameGrid::link(std::int64_t g) {
+    const auto i = static_cast<std::size_t>(g);
+    key_[i] = pack(cell_of_grain_[i]);
+    const std::size_t b = bucket(key_[i]);
+    prev_[i] = -1;
+    next_[i] = head_[b];
+    if (head_[b] >= 0) prev_[static_cast<std::size_t>(head_[b])] = g;
+    head_[b] = g;
+}
+
+void FallingFrameGrid::unlink(std::int64_t g) {
+    const auto i = static_cast<std::size_t>(g);
+    if (prev_[i] >= 0)
+        next_[static_cast<std::size_t>(prev_[i])] = next_[i];
+    else
+        head_[bucket(key_[i])] = next_[i];
+    if (next_[i] >= 0) prev_[static_cast<std::size_t>(next_[i])] = prev_[i];
+    next_[i] = prev_[i] = -1;
+}
+
+void FallingFrameGrid::insert(std::int64_t g, const Cell& c) {
+    cell_of_grain_[static_cast<std::size_t>(g)] = c;
+    link(g);
+}
+
+void FallingFrameGrid::remove(std::int64_t g) { unlink(g); }
+
+void FallingFrameGrid::step_cell(std::int64_t g, int axis, int direction) {
+    unlink(g);
+    cell_of_grain_[static_cast<std::size_t>(g)][static_cast<std::size_t>(axis)] += direction;
+    link(g);
+}
+
+}  // namespace dedstream::engines

@@ -1,0 +1,83 @@
+#pragma once
+// Cells of the falling frame holding the free grains. Membership is kept exact
+// by cell-crossing events (a free grain's cell changes only at a crossing), so
+// any two free grains closer than a cell edge are always in neighbouring
+// cells. Buckets are hashed (the frame is unbounded) and each holds an
+// intrusive doubly linked list of grain ids, so moving a grain is O(1).
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "dedstream/core/vec3.hpp"
+
+namespace dedstream::engines {
+
+using Cell = std::array<std::int64_t, 3>;
+
+class FallingFrameGrid {
+public:
+    FallingFrameGrid(double cell_size_m, std::size_t bucket_hint, std::size_t max_grains);
+
+    double cell_size() const { return cell_; }
+    Cell cell_of(const Vec3& X) const {
+        return {static_cast<std::int64_t>(std::floor(X.x / cell_)), static_cast<std::int64_t>(std::floor(X.y / cell_)),
+                static_cast<std::int64_t>(std::floor(X.z / cell_))};
+    }
+    const Cell& cell(std::int64_t grain) const { return cell_of_grain_[static_cast<std::size_t>(grain)]; }
+
+    void insert(std::int64_t grain, const Cell& c);
+    void remove(std::int64_t grain);
+    // Moves a grain one cell along `axis` (direction +1 or -1).
+    void step_cell(std::int64_t grain, int axis, int direction);
+
+    template <typename Visit>
+    void for_each_in(const Cell& c, Visit&& visit) const {
+        const std::uint64_t key = pack(c);
+        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = next_[static_cast<std::size_t>(g)])
+            if (key_[static_cast<std::size_t>(g)] == key) visit(g);
+    }
+    // The 27 cells around c.
+    template <typename Visit>
+    void for_each_near(const Cell& c, Visit&& visit) const {
+        for (std::int64_t dz = -1; dz <= 1; ++dz)
+            for (std::int64_t dy = -1; dy <= 1; ++dy)
+                for (std::int64_t dx = -1; dx <= 1; ++dx) for_each_in({c[0] + dx, c[1] + dy, c[2] + dz}, visit);
+    }
+    // The 9 cells that become neighbours when a grain moves from c one cell
+    // along `axis` in `direction`: the far slab of the new cell's stencil.
+    template <typename Visit>
+    void for_each_in_new_slab(const Cell& moved_to, int axis, int direction, Visit&& visit) const {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        Cell c = moved_to;
+        c[static_cast<std::size_t>(axis)] += direction;
+        for (std::int64_t du = -1; du <= 1; ++du)
+            for (std::int64_t dv = -1; dv <= 1; ++dv) {
+                Cell q = c;
+                q[static_cast<std::size_t>(u)] += du;
+                q[static_cast<std::size_t>(v)] += dv;
+                for_each_in(q, visit);
+            }
+    }
+
+private:
+    static std::uint64_t pack(const Cell& c) {
+        constexpr std::uint64_t m = (1ULL << 21) - 1;
+        return (static_cast<std::uint64_t>(c[0]) & m) | ((static_cast<std::uint64_t>(c[1]) & m) << 21) |
+               ((static_cast<std::uint64_t>(c[2]) & m) << 42);
+    }
+    std::size_t bucket(std::uint64_t key) const {
+        return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift_);
+    }
+    void link(std::int64_t grain);
+    void unlink(std::int64_t grain);
+
+    double cell_;
+    int shift_;
+    std::vector<std::int64_t> head_;
+    std::vector<std::int64_t> next_, prev_;
+    std::vector<std::uint64_t> key_;
+    std::vector<Cell> cell_of_grain_;
+};
+
+}  // namespace dedstream::engines

@@ -1,0 +1,381 @@
+#include "dedstream/engines/fast_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/engines/domain_box.hpp"
+#include "dedstream/engines/event_queue.hpp"
+#include "dedstream/engines/falling_frame_grid.hpp"
+#include "dedstream/engines/free_flight.hpp"
+#include "dedstream/engines/grid_time.hpp"
+#include "dedstream/engines/time_stepper.hpp"
+#include "dedstream/inflow/inflow_source.hpp"
+#include "dedstream/inflow/speed.hpp"
+
+namespace dedstream::engines {
+
+namespace {
+
+enum class GrainState : std::uint8_t { pending, free, stepped, gone };
+
+StepperConfig stepper_config(const model::Case& c) {
+    StepperConfig s;
+    s.timestep_s = time_step_s(c);
+    s.gravity_m_s2 = {0.0, 0.0, standard_gravity_m_s2};
+    s.youngs_modulus_pa = c.powder.youngs_modulus_pa;
+    s.poisson_ratio = c.powder.poisson_ratio;
+    s.friction_coefficient = c.powder.friction_coefficient;
+    s.density_kg_m3 = c.powder.density_kg_m3;
+    s.max_radius_m = c.powder.radius_m;
+    return s;
+}
+
+// A generous estimate of the grains in flight at once, to size the hash table.
+std::size_t expected_in_flight(const model::Case& c, double speed) {
+    const double crossing = c.domain.depth_m / std::max(speed * std::cos(c.nozzle.inclination_rad), 1e-3);
+    const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
+    return static_cast<std::size_t>(std::min<double>(static_cast<double>(c.powder.grains), 2.0 * rate * crossing)) + 1;
+}
+
+class FastRun {
+public:
+    FastRun(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer, ProgressSink* progress)
+        : case_(c),
+          observer_(observer),
+          progress_(progress),
+          config_(stepper_config(c)),
+          dt_(config_.timestep_s),
+          gravity_(config_.gravity_m_s2),
+          box_(DomainBox::of(c)),
+          source_(supply),
+          stepper_(config_, observer),
+          grid_(2.0 * c.powder.radius_m * cell_factor,
+                2 * std::min<std::size_t>(expected_in_flight(c, inflow::grain_speed_m_s(c)),
+                                          static_cast<std::size_t>(supply.total())),
+                static_cast<std::size_t>(supply.total())),
+          total_(supply.total()),
+          state_(static_cast<std::size_t>(total_), GrainState::pending),
+          counter_(static_cast<std::size_t>(total_), 0),
+          flight_(static_cast<std::size_t>(total_)),
+          radius_(static_cast<std::size_t>(total_), c.powder.radius_m),
+          exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {}
+
+    RunStats run();
+
+    // Cell edge over grain diameter. Larger cells mean fewer crossings but more
+    // neighbours per crossing; bench/fast_engine_bench measures the trade-off.
+    static constexpr double cell_factor = 4.0;
+
+private:
+    void schedule_next_insertion();
+    void handle(const Event& e);
+    void on_insert(const Event& e);
+    void on_exit(const Event& e);
+    void on_touch(const Event& e);
+    void on_cross(const Event& e);
+    void on_step(const Event& e);
+
+    // Grid events happen at t_k = k dt exactly, so k is recovered from the time.
+    std::int64_t step_of(const Event& e) const { return std::llround(e.time / dt_); }
+    bool valid(std::int64_t g, std::uint32_t counter, GrainState want) const {
+        return state_[static_cast<std::size_t>(g)] == want && counter_[static_cast<std::size_t>(g)] == counter;
+    }
+    bool overlaps_anything(const Vec3& x, double r, double t) const;
+    void make_free(std::int64_t g, double t_anchor, const Vec3& x, const Vec3& v, std::int64_t first_step);
+    void predict_crossing(std::int64_t g, double t_now);
+    void predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step);
+    void join_stepper(std::int64_t g, std::int64_t k);
+    void ensure_step_scheduled(std::int64_t k);
+    void release_free_grains_after_step();
+    void report_progress(double t);
+
+    const model::Case& case_;
+    observe::Observer& observer_;
+    ProgressSink* progress_;
+    const StepperConfig config_;
+    const double dt_;
+    const Vec3 gravity_;
+    const DomainBox box_;
+    inflow::GrainSupply& source_;
+    TimeStepper stepper_;
+    FallingFrameGrid grid_;
+    EventQueue queue_;
+    std::int64_t total_;
+    std::vector<GrainState> state_;
+    std::vector<std::uint32_t> counter_;
+    std::vector<FreeFlight> flight_;
+    std::vector<double> radius_;
+    std::vector<std::int64_t> exit_step_;
+    std::optional<inflow::InflowGrain> pending_;
+    std::int64_t scheduled_step_ = -1;  // the grid step a Step event is queued for
+    std::vector<std::size_t> scratch_;
+    RunStats stats_;
+};
+
+RunStats FastRun::run() {
+    stats_.timestep_s = dt_;
+    schedule_next_insertion();
+    double last_time = 0.0;
+    while (!queue_.empty()) {
+        const Event e = queue_.pop();
+        last_time = e.time;
+        handle(e);
+        if (progress_ && (stats_.events & 0xffff) == 0) report_progress(e.time);
+    }
+    if (stepper_.grains_in_flight() != 0) throw std::logic_error("fast engine: grains left in the stepper");
+    stats_.simulated_s = std::max(last_time, stepper_.time_s());
+    stats_.neighbour_rebuilds = stepper_.neighbour_rebuilds();
+    if (progress_) progress_->update(1.0, stats_.simulated_s);
+    return stats_;
+}
+
+void FastRun::report_progress(double t) {
+    progress_->update(static_cast<double>(stats_.grains_left) / static_cast<double>(total_), t);
+}
+
+void FastRun::handle(const Event& e) {
+    ++stats_.events;
+    switch (e.kind()) {
+        case EventKind::insert: on_insert(e); break;
+        case EventKind::exit: on_exit(e); break;
+        case EventKind::touch: on_touch(e); break;
+        case EventKind::step: on_step(e); break;
+        case EventKind::cross: on_cross(e); break;
+    }
+}
+
+void FastRun::schedule_next_insertion() {
+    pending_ = source_.next();
+    if (!pending_) return;
+    queue_.push(make_event(EventKind::insert, step_time(first_step_at_or_after(pending_->time_s, dt_), dt_),
+                           pending_->id));
+}
+
+bool FastRun::overlaps_anything(const Vec3& x, double r, double t) const {
+    if (stepper_.overlaps_any(x, r)) return true;
+    const Vec3 X = x - gravity_ * (0.5 * t * t);
+    bool hit = false;
+    grid_.for_each_near(grid_.cell_of(X), [&](std::int64_t j) {
+        const double reach = r + radius_[static_cast<std::size_t>(j)];
+        if (norm2(flight_[static_cast<std::size_t>(j)].frame_position(t) - X) < reach * reach) hit = true;
+    });
+    return hit;
+}
+
+// A grain enters at the first step at or after its entry time, exactly where
+// the reference engine puts it, after the same check for a grain in the way.
+void FastRun::on_insert(const Event& e) {
+    inflow::InflowGrain& g = *pending_;
+    const double t = e.time;
+    auto at_step = [&] {
+        const double tau = t - g.time_s;
+        return g.position + g.velocity * tau + gravity_ * (0.5 * tau * tau);
+    };
+    while (overlaps_anything(at_step(), g.radius_m, t)) {
+        if (!source_.redraw_position(g))
+            throw std::runtime_error("no free place on the outlet disc for grain " + std::to_string(g.id));
+        ++stats_.insertion_redraws;
+    }
+    radius_[static_cast<std::size_t>(g.id)] = g.radius_m;
+    observer_.on_grain_inserted(g.id, g.time_s, g.position, g.velocity);
+    ++stats_.grains_inserted;
+    make_free(g.id, g.time_s, g.position, g.velocity, step_of(e));
+    schedule_next_insertion();
+}
+
+// Puts a grain into free flight from the state (x, v) at t_anchor, present
+// from grid step `first_step` on: files it in its cell, and predicts its exit,
+// its next cell crossing and its touches with the free grains around it.
+void FastRun::make_free(std::int64_t g, double t_anchor, const Vec3& x, const Vec3& v, std::int64_t first_step) {
+    const auto i = static_cast<std::size_t>(g);
+    state_[i] = GrainState::free;
+    ++counter_[i];
+    flight_[i] = FreeFlight::from_state(t_anchor, x, v, gravity_);
+    observer_.on_free_flight(g, t_anchor, x, v);
+    const double t_now = step_time(first_step, dt_);
+
+    // Exit: the first grid step at which the parabola is outside the box.
+    const Vec3 x_now = flight_[i].position(t_now, gravity_);
+    std::int64_t k_exit = first_step;
+    if (box_.contains(x_now)) {
+        const double tau = time_to_exit(x_now, flight_[i].velocity(t_now, gravity_), gravity_, box_);
+        k_exit = std::isfinite(tau) ? first_step_after(t_now + tau, dt_) : std::numeric_limits<std::int64_t>::max() / 2;
+        // Agree with the stepper's test of the same positions.
+        while (k_exit > first_step && !box_.contains(flight_[i].position(step_time(k_exit - 1, dt_), gravity_)))
+            --k_exit;
+        while (box_.contains(flight_[i].position(step_time(k_exit, dt_), gravity_))) ++k_exit;
+    }
+    exit_step_[i] = k_exit;
+    queue_.push(make_event(EventKind::exit, step_time(k_exit, dt_), g, -1, counter_[i]));
+    if (k_exit == first_step) return;  // already outside: leaves at once
+
+    grid_.insert(g, grid_.cell_of(flight_[i].frame_position(t_now)));
+    predict_crossing(g, t_now);
+    grid_.for_each_near(grid_.cell(g), [&](std::int64_t j) {
+        if (j != g) predict_touch(g, j, t_now, first_step);
+    });
+}
+
+void FastRun::predict_crossing(std::int64_t g, double t_now) {
+    const auto i = static_cast<std::size_t>(g);
+    const FreeFlight& f = flight_[i];
+    const Cell& c = grid_.cell(g);
+    const double edge = grid_.cell_size();
+    double best = std::numeric_limits<double>::infinity();
+    int axis = -1;
+    const double U[3] = {f.U.x, f.U.y, f.U.z}, P[3] = {f.P.x, f.P.y, f.P.z};
+    for (int a = 0; a < 3; ++a) {
+        if (U[a] == 0.0) continue;
+        const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edge;
+        const double t = std::max((wall - P[a]) / U[a], t_now);
+        if (t < best) {
+            best = t;
+            axis = a;
+        }
+    }
+    if (axis < 0 || best >= step_time(exit_step_[i], dt_)) return;  // leaves the box first
+    queue_.push(make_event(EventKind::cross, best, g, -1, counter_[i], 0, axis));
+}
+
+void FastRun::on_cross(const Event& e) {
+    if (!valid(e.a, e.counter_a, GrainState::free)) return;
+    const auto i = static_cast<std::size_t>(e.a);
+    const int axis = e.axis();
+    const double u = axis == 0 ? flight_[i].U.x : axis == 1 ? flight_[i].U.y : flight_[i].U.z;
+    const int direction = u > 0.0 ? 1 : -1;
+    grid_.step_cell(e.a, axis, direction);
+    const std::int64_t first = first_step_at_or_after(e.time, dt_);
+    grid_.for_each_in_new_slab(grid_.cell(e.a), axis, direction,
+                               [&](std::int64_t j) { predict_touch(e.a, j, e.time, first); });
+    predict_crossing(e.a, e.time);
+}
+
+// Predicts when two free grains first overlap on the step grid.
+void FastRun::predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
+    const FreeFlight& fi = flight_[static_cast<std::size_t>(i)];
+    const FreeFlight& fj = flight_[static_cast<std::size_t>(j)];
+    const double reach = radius_[static_cast<std::size_t>(i)] + radius_[static_cast<std::size_t>(j)];
+    const Vec3 d = fj.frame_position(t_now) - fi.frame_position(t_now);
+    const double s = earliest_touch(d, fj.U - fi.U, reach);
+    if (s < 0.0) return;
+    // Overlap is seen at the first step after the touch (at once if they overlap now).
+    const std::int64_t k = s == 0.0 ? first_step : std::max(first_step, first_step_after(t_now + s, dt_));
+    if (k >= std::min(exit_step_[static_cast<std::size_t>(i)], exit_step_[static_cast<std::size_t>(j)])) return;
+    queue_.push(make_event(EventKind::touch, step_time(k, dt_), i, j, counter_[static_cast<std::size_t>(i)],
+                           counter_[static_cast<std::size_t>(j)]));
+}
+
+void FastRun::on_exit(const Event& e) {
+    if (!valid(e.a, e.counter_a, GrainState::free)) return;
+    const auto i = static_cast<std::size_t>(e.a);
+    if (step_of(e) != exit_step_[i]) return;
+    grid_.remove(e.a);
+    state_[i] = GrainState::gone;
+    ++counter_[i];
+    observer_.on_grain_left(e.a, e.time, flight_[i].position(e.time, gravity_), flight_[i].velocity(e.time, gravity_));
+    ++stats_.grains_left;
+}
+
+void FastRun::on_touch(const Event& e) {
+    if (!valid(e.a, e.counter_a, GrainState::free) || !valid(e.b, e.counter_b, GrainState::free)) return;
+    // The stepper sits at the next step it will compute; an empty one jumps ahead.
+    std::int64_t k = step_of(e);
+    if (stepper_.grains_in_flight() == 0)
+        stepper_.skip_to_step(k);
+    else
+        k = stepper_.step_index();
+    join_stepper(e.a, k);
+    join_stepper(e.b, k);
+    ensure_step_scheduled(k);
+}
+
+// Hands a free grain to the stepper at step k: position on the grid, and the
+// half-step velocity the leapfrog would hold there.
+void FastRun::join_stepper(std::int64_t g, std::int64_t k) {
+    const auto i = static_cast<std::size_t>(g);
+    const double t = step_time(k, dt_);
+    grid_.remove(g);
+    state_[i] = GrainState::stepped;
+    ++counter_[i];
+    stepper_.add_grain(g, flight_[i].position(t, gravity_), flight_[i].velocity(t - 0.5 * dt_, gravity_), radius_[i]);
+}
+
+void FastRun::ensure_step_scheduled(std::int64_t k) {
+    if (scheduled_step_ == k) return;
+    scheduled_step_ = k;
+    queue_.push(make_event(EventKind::step, step_time(k, dt_)));
+}
+
+void FastRun::on_step(const Event& e) {
+    const std::int64_t k = step_of(e);
+    if (k != scheduled_step_ || stepper_.grains_in_flight() == 0) return;
+    if (stepper_.step_index() != k) throw std::logic_error("fast engine: stepper out of step with the grid");
+    const double t = e.time;
+
+    // Every free grain overlapping a stepped grain joins before the step, as
+    // the reference engine would see it in the same force loop. Repeat: a
+    // grain that joins may overlap further free grains.
+    for (bool joined = true; joined;) {
+        joined = false;
+        const GrainStore& g = stepper_.grains();
+        std::vector<std::int64_t> found;
+        for (std::size_t s = 0; s < g.size(); ++s) {
+            if (!g.alive[s]) continue;
+            const Vec3 X = g.position(s) - gravity_ * (0.5 * t * t);
+            const double r = g.radius[s];
+            grid_.for_each_near(grid_.cell_of(X), [&](std::int64_t j) {
+                const double reach = r + radius_[static_cast<std::size_t>(j)];
+                if (norm2(flight_[static_cast<std::size_t>(j)].frame_position(t) - X) < reach * reach)
+                    found.push_back(j);
+            });
+        }
+        for (std::int64_t j : found)
+            if (state_[static_cast<std::size_t>(j)] == GrainState::free) {
+                join_stepper(j, k);
+                joined = true;
+            }
+    }
+
+    stats_.grain_steps += static_cast<std::int64_t>(stepper_.grains_in_flight());
+    stepper_.step();
+    ++stats_.steps;
+    // Grains that left the box while stepped are gone, as in the reference engine.
+    stats_.grains_left += remove_escaped_grains(stepper_, box_, observer_, scratch_);
+    for (std::size_t slot : scratch_) {
+        const auto id = static_cast<std::size_t>(stepper_.grains().id[slot]);
+        state_[id] = GrainState::gone;
+        ++counter_[id];
+    }
+    release_free_grains_after_step();
+    if (stepper_.grains_in_flight() > 0) ensure_step_scheduled(stepper_.step_index());
+}
+
+// A stepped grain with no contact after a step flies freely again from the
+// new grid point: x_{k+1} and the velocity at t_{k+1} (half-step velocity plus
+// half a step of gravity).
+void FastRun::release_free_grains_after_step() {
+    const std::int64_t k = stepper_.step_index();
+    const double t = stepper_.time_s();
+    for (std::int64_t g : stepper_.grains_without_contacts()) {
+        const std::size_t slot = *stepper_.slot_of_grain(g);
+        const Vec3 x = stepper_.grains().position(slot);
+        const Vec3 v = stepper_.grains().velocity(slot) + gravity_ * (0.5 * dt_);
+        stepper_.remove_grain(slot);
+        make_free(g, t, x, v, k);
+    }
+}
+
+}  // namespace
+
+RunStats FastEngine::run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
+                         ProgressSink* progress) {
+    FastRun run(c, supply, observer, progress);
+    return run.run();
+}
+
+}  // namespace dedstream::engines

@@ -1,0 +1,44 @@
+#pragma once
+// Motion between contacts. The only force on a free grain is uniform gravity,
+// so in the frame that falls with it, X(t) = x(t) - g t^2 / 2, every free
+// grain moves on a straight line X(t) = P + U t. Touch times between free
+// grains and cell crossings are then roots of linear/quadratic equations,
+// computed exactly (the fast engine's event predictions).
+//
+// With another smooth force (a one-way carrier-gas drag, say) the lines would
+// become curves whose departure from the line is bounded by the force; the
+// predictions must then become conservative lower bounds followed by a
+// re-check. `acceleration_bound` below is where that bound enters; it is zero
+// for the paper's model, where the predictions are exact.
+#include <limits>
+
+#include "dedstream/core/vec3.hpp"
+#include "dedstream/engines/domain_box.hpp"
+
+namespace dedstream::engines {
+
+struct FreeFlight {
+    Vec3 P;  // falling-frame position at t = 0
+    Vec3 U;  // falling-frame velocity (constant)
+
+    static FreeFlight from_state(double t, const Vec3& x, const Vec3& v, const Vec3& g) {
+        const Vec3 U = v - g * t;
+        const Vec3 X = x - g * (0.5 * t * t);
+        return {X - U * t, U};
+    }
+    Vec3 frame_position(double t) const { return P + U * t; }
+    Vec3 position(double t, const Vec3& g) const { return P + U * t + g * (0.5 * t * t); }
+    Vec3 velocity(double t, const Vec3& g) const { return U + g * t; }
+};
+
+// How long after the state (x, v) the parabola first leaves the box; infinity
+// if it never does.
+double time_to_exit(const Vec3& x, const Vec3& v, const Vec3& g, const DomainBox& box);
+
+// The earliest time >= 0 from now at which two free grains, whose falling-frame
+// separation is d and relative velocity w, can touch (|d| = R); negative if
+// never. With acceleration_bound > 0 the answer is a safe lower bound (re-check
+// at that time), not the touch itself.
+double earliest_touch(const Vec3& d, const Vec3& w, double contact_distance, double acceleration_bound = 0.0);
+
+}  // namespace dedstream::engines

@@ -1,0 +1,48 @@
+#pragma once
+// What an engine draws its grains from: the case's InflowSource, or a fixed
+// list (a recorded inflow.csv, a test's hand-made encounter).
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "dedstream/inflow/inflow_source.hpp"
+
+namespace dedstream::inflow {
+
+class GrainSupply {
+public:
+    virtual ~GrainSupply() = default;
+    // The next grain in order of entry, or nothing when all have entered.
+    virtual std::optional<InflowGrain> next() = 0;
+    // Another place for a grain whose place is taken; false if impossible.
+    virtual bool redraw_position(InflowGrain& grain) const = 0;
+    virtual std::int64_t total() const = 0;
+};
+
+// The case's own stream of grains.
+class SourceSupply final : public GrainSupply {
+public:
+    explicit SourceSupply(const model::Case& c) : source_(c) {}
+    std::optional<InflowGrain> next() override { return source_.next(); }
+    bool redraw_position(InflowGrain& g) const override { return source_.redraw_position(g); }
+    std::int64_t total() const override { return source_.total(); }
+
+private:
+    InflowSource source_;
+};
+
+// A fixed list of grains, ids 0..n-1 in order of entry time. Places cannot be
+// redrawn: an overlap at entry is an error in the list.
+class ListedSupply final : public GrainSupply {
+public:
+    explicit ListedSupply(std::vector<InflowGrain> grains);
+    std::optional<InflowGrain> next() override;
+    bool redraw_position(InflowGrain&) const override { return false; }
+    std::int64_t total() const override { return static_cast<std::int64_t>(grains_.size()); }
+
+private:
+    std::vector<InflowGrain> grains_;
+    std::size_t next_ = 0;
+};
+
+}  // namespace dedstream::inflow

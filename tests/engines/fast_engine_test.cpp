@@ -1,0 +1,282 @@
+#include "dedstream/engines/fast_engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/engines/grid_time.hpp"
+#include "dedstream/engines/engine.hpp"
+#include "dedstream/engines/two_grain_impact.hpp"
+#include "dedstream/model/presets.hpp"
+#include "dedstream/simulation.hpp"
+
+using namespace dedstream;
+
+namespace {
+
+model::Case stream_case(std::int64_t grains, model::EngineKind engine) {
+    model::Case c = model::default_case();
+    c.powder.grains = grains;
+    c.run.engine = engine;
+    return c;
+}
+
+inflow::InflowGrain grain(std::int64_t id, const Vec3& x, const Vec3& v, double r = 15e-6) {
+    inflow::InflowGrain g;
+    g.id = id;
+    g.time_s = 0.0;
+    g.position = x;
+    g.velocity = v;
+    g.radius_m = r;
+    return g;
+}
+
+RunResult run_listed(model::EngineKind engine, std::vector<inflow::InflowGrain> grains, double f = 1.0) {
+    model::Case c = stream_case(static_cast<std::int64_t>(grains.size()), engine);
+    c.run.timestep_factor = f;
+    inflow::ListedSupply supply(std::move(grains));
+    RunOptions o;
+    o.supply = &supply;
+    return run_case(c, o);
+}
+
+// The collide set-up (centre-of-mass frame, relative speed V along x, offset
+// b across), carried 5 mm below the outlets with a common downward drift.
+std::vector<inflow::InflowGrain> encounter(double V, double B, double P, double f) {
+    const double r = 15e-6, D = 2 * r, b = B * D;
+    const double dt = f * r * std::sqrt(8170.0 / 208e9);
+    const double sx = std::sqrt(D * D - b * b) + V * (1 - P) * dt;
+    const Vec3 centre{0, 0, 5e-3}, drift{0, 0, 9.0};
+    return {grain(0, centre + Vec3{-sx / 2, -b / 2, 0}, drift + Vec3{V / 2, 0, 0}),
+            grain(1, centre + Vec3{sx / 2, b / 2, 0}, drift + Vec3{-V / 2, 0, 0})};
+}
+
+double relative_error(const Vec3& a, const Vec3& b) { return norm(a - b) / std::max(norm(b), 1e-30); }
+
+}  // namespace
+
+TEST(FastEngine, IsolatedEncounterEqualsDedstreamCollide) {
+    for (double f : {1.0, 0.2})
+        for (double B : {0.0, 0.3, 0.6, 0.9})
+            for (double P : {0.1, 0.5, 0.9}) {
+                const RunResult r = run_listed(model::EngineKind::fast, encounter(3.0, B, P, f), f);
+                ASSERT_EQ(r.contact_log.size(), 1u) << "B " << B << " P " << P;
+                const auto& c = r.contact_log[0];
+                engines::ImpactSetup s;
+                s.material = *model::material_preset("inconel718");
+                s.impact_parameter = B;
+                s.onset_phase = P;
+                s.timestep_factor = f;
+                const engines::ImpactResult want = engines::simulate_impact(s);
+                const Vec3 got_rel = c.velocity_after_j - c.velocity_after_i;
+                const Vec3 want_rel = want.post_velocity[1] - want.post_velocity[0];
+                EXPECT_LT(relative_error(got_rel, want_rel), 1e-6) << "B " << B << " P " << P << " f " << f;
+                EXPECT_NEAR(c.duration_s(), want.contact_seconds, 1e-6 * want.contact_seconds);
+                EXPECT_EQ(c.steps, want.contact_steps);
+                if (B > 0) EXPECT_LT(relative_error(c.spin_after_i, want.post_spin[0]), 1e-5);
+            }
+}
+
+TEST(FastEngine, IsolatedEncounterEqualsTheReferenceEngine) {
+    const RunResult a = run_listed(model::EngineKind::reference, encounter(2.0, 0.45, 0.3, 1.0));
+    const RunResult b = run_listed(model::EngineKind::fast, encounter(2.0, 0.45, 0.3, 1.0));
+    ASSERT_EQ(a.contact_log.size(), 1u);
+    ASSERT_EQ(b.contact_log.size(), 1u);
+    EXPECT_NEAR(a.contact_log[0].onset_time_s, b.contact_log[0].onset_time_s, 1e-18);
+    EXPECT_LT(norm(a.contact_log[0].point - b.contact_log[0].point), 1e-15);
+    EXPECT_LT(relative_error(b.contact_log[0].velocity_after_i, a.contact_log[0].velocity_after_i), 1e-9);
+    EXPECT_NEAR(a.contact_log[0].rebound_i_deg(), b.contact_log[0].rebound_i_deg(), 1e-6);
+}
+
+TEST(FastEngine, ThreeGrainContactMatchesTheReferenceEngine) {
+    // Grain 1 hits grain 0 head-on; 3 ns later (within the ~13 ns contact)
+    // grain 2 hits grain 0 from the side: a three-grain contact cluster.
+    const double r = 15e-6, D = 2 * r;
+    const Vec3 centre{0, 0, 6e-3}, drift{0, 0, 9.0};
+    const double v1 = 3.0, v2 = 2.0, t1 = 10e-9, t2 = 13e-9;
+    const std::vector<inflow::InflowGrain> grains = {
+        grain(0, centre, drift),
+        grain(1, centre + Vec3{D + v1 * t1, 0, 0}, drift + Vec3{-v1, 0, 0}),
+        grain(2, centre + Vec3{0.3 * D, -(std::sqrt(1 - 0.09) * D + v2 * t2), 0}, drift + Vec3{0, v2, 0}),
+    };
+    const RunResult a = run_listed(model::EngineKind::reference, grains);
+    const RunResult b = run_listed(model::EngineKind::fast, grains);
+    ASSERT_GE(a.contact_log.size(), 2u);
+    ASSERT_GE(b.contact_log.size(), 2u);
+    // The two contacts overlap in time: a genuine cluster.
+    auto sorted = [](std::vector<observe::ContactRecord> v) {
+        std::sort(v.begin(), v.end(), [](auto& x, auto& y) { return x.onset_time_s < y.onset_time_s; });
+        return v;
+    };
+    const auto ca = sorted(a.contact_log), cb = sorted(b.contact_log);
+    EXPECT_LT(ca[1].onset_time_s, ca[0].end_time_s);
+    // (Much later, grains 1 and 2 graze each other once more; a grazing contact
+    // amplifies round-off, so only the cluster itself is compared.)
+    for (std::size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(ca[k].grain_i, cb[k].grain_i);
+        EXPECT_EQ(ca[k].grain_j, cb[k].grain_j);
+        EXPECT_NEAR(ca[k].onset_time_s, cb[k].onset_time_s, 1e-17);
+        EXPECT_LT(relative_error(cb[k].velocity_after_i, ca[k].velocity_after_i), 1e-8);
+        EXPECT_LT(relative_error(cb[k].velocity_after_j, ca[k].velocity_after_j), 1e-8);
+        EXPECT_EQ(ca[k].steps, cb[k].steps);
+    }
+}
+
+namespace {
+// Records every free-flight segment and every contact onset, to check by
+// brute force that no two free grains ever overlapped unnoticed.
+struct FlightLog final : observe::Observer {
+    struct Segment {
+        double anchor_t;
+        Vec3 x, v;
+    };
+    std::map<std::int64_t, std::vector<Segment>> flights;
+    std::map<std::int64_t, std::vector<double>> onsets;
+    std::map<std::int64_t, double> left;
+    void on_free_flight(std::int64_t g, double t, const Vec3& x, const Vec3& v) override {
+        flights[g].push_back({t, x, v});
+    }
+    void on_contact_began(const observe::ContactRecord& c) override {
+        onsets[c.grain_i].push_back(c.onset_time_s);
+        onsets[c.grain_j].push_back(c.onset_time_s);
+    }
+    void on_grain_left(std::int64_t g, double t, const Vec3&, const Vec3&) override { left[g] = t; }
+};
+}  // namespace
+
+TEST(FastEngine, NoContactIsMissedBetweenFreeGrains) {
+    FlightLog log;
+    model::Case c = stream_case(400, model::EngineKind::fast);
+    RunOptions o;
+    o.extra_observer = &log;
+    const RunResult r = run_case(c, o);
+    ASSERT_GT(r.contacts, 50);
+    const double dt = engines::time_step_s(c);
+    const Vec3 g{0, 0, standard_gravity_m_s2};
+
+    // Each segment: present on the grid from step `from` to `to` (exclusive),
+    // ending at the grain's next contact onset, next free flight, or exit.
+    struct Piece {
+        std::int64_t from, to;
+        Vec3 x0, v0;
+        double t0;
+    };
+    std::map<std::int64_t, std::vector<Piece>> pieces;
+    for (const auto& [grain, segs] : log.flights) {
+        for (std::size_t s = 0; s < segs.size(); ++s) {
+            const std::int64_t from = engines::first_step_at_or_after(segs[s].anchor_t, dt);
+            std::int64_t to = engines::first_step_at_or_after(log.left.at(grain), dt);
+            if (s + 1 < segs.size()) to = std::min(to, engines::first_step_at_or_after(segs[s + 1].anchor_t, dt));
+            for (double onset : log.onsets[grain])
+                if (engines::first_step_after(onset, dt) >= from)
+                    to = std::min(to, engines::first_step_after(onset, dt));
+            pieces[grain].push_back({from, to, segs[s].x, segs[s].v, segs[s].anchor_t});
+        }
+    }
+    auto at = [&](const Piece& p, std::int64_t k) {
+        const double tau = engines::step_time(k, dt) - p.t0;
+        return p.x0 + p.v0 * tau + g * (0.5 * tau * tau);
+    };
+    long pairs_checked = 0;
+    for (auto a = pieces.begin(); a != pieces.end(); ++a)
+        for (auto b = std::next(a); b != pieces.end(); ++b)
+            for (const Piece& p : a->second)
+                for (const Piece& q : b->second) {
+                    const std::int64_t lo = std::max(p.from, q.from), hi = std::min(p.to, q.to);
+                    if (lo >= hi) continue;
+                    ++pairs_checked;
+                    // Relative motion is linear: check the grid steps around the closest approach.
+                    const Vec3 d0 = at(q, lo) - at(p, lo), d1 = at(q, lo + 1) - at(p, lo + 1);
+                    const Vec3 w = d1 - d0;  // per step
+                    double s = norm2(w) > 0 ? -dot(d0, w) / norm2(w) : 0.0;
+                    s = std::clamp(s, 0.0, static_cast<double>(hi - 1 - lo));
+                    for (std::int64_t k : {lo, hi - 1, lo + static_cast<std::int64_t>(std::floor(s)),
+                                           lo + static_cast<std::int64_t>(std::ceil(s))}) {
+                        k = std::clamp(k, lo, hi - 1);
+                        ASSERT_GE(norm(at(q, k) - at(p, k)), 30e-6 * (1 - 1e-9))
+                            << "grains " << a->first << " and " << b->first << " overlap at step " << k;
+                    }
+                }
+    EXPECT_GT(pairs_checked, 10000);
+}
+
+TEST(FastEngine, SameSeedSameResultAndEveryGrainAccountedFor) {
+    const RunResult a = run_case(stream_case(500, model::EngineKind::fast));
+    const RunResult b = run_case(stream_case(500, model::EngineKind::fast));
+    EXPECT_EQ(a.stats.grains_inserted, 500);
+    EXPECT_EQ(a.stats.grains_left, 500);
+    ASSERT_EQ(a.contact_log.size(), b.contact_log.size());
+    for (std::size_t i = 0; i < a.contact_log.size(); ++i) {
+        EXPECT_EQ(a.contact_log[i].onset_time_s, b.contact_log[i].onset_time_s);
+        EXPECT_EQ(a.contact_log[i].velocity_after_j, b.contact_log[i].velocity_after_j);
+    }
+}
+
+TEST(FastEngine, EarlyContactsCoincideWithTheReferenceEngine) {
+    // Same inflow, same grid: until round-off has been amplified by a chain of
+    // contacts (DEM is chaotic; a grazing contact turns a 1e-15 m difference in
+    // position into a visible one), both engines see the same contacts.
+    const RunResult a = run_case(stream_case(600, model::EngineKind::reference));
+    const RunResult b = run_case(stream_case(600, model::EngineKind::fast));
+    auto sorted = [](std::vector<observe::ContactRecord> v) {
+        std::sort(v.begin(), v.end(), [](auto& x, auto& y) { return x.onset_time_s < y.onset_time_s; });
+        return v;
+    };
+    const auto ca = sorted(a.contact_log), cb = sorted(b.contact_log);
+    ASSERT_GT(ca.size(), 40u);
+    for (std::size_t k = 0; k < 20; ++k) {
+        EXPECT_EQ(ca[k].grain_i, cb[k].grain_i) << k;
+        EXPECT_EQ(ca[k].grain_j, cb[k].grain_j) << k;
+        EXPECT_NEAR(ca[k].onset_time_s, cb[k].onset_time_s, 1e-10) << k;  // dt is 3e-9 s
+    }
+}
+
+TEST(FastEngine, CollidedFractionsAgreeWithTheReferenceEngineWithinSpecTolerance) {
+    struct Variant {
+        double gas_l_min, radius_um, rate_g_min, dispersion_deg;
+        model::SpeedModel speed;
+        std::int64_t grains;
+    };
+    const std::vector<Variant> variants = {
+        {2, 15, 50, 5, model::SpeedModel::size_independent, 600},    // dense
+        {4, 25, 50, 0, model::SpeedModel::size_independent, 600},    // no dispersion
+        {4, 25, 50, 10, model::SpeedModel::size_independent, 600},   // strong
+        {4, 45, 50, 5, model::SpeedModel::size_dependent, 600},      // size-dependent speed
+        {8, 45, 20, 5, model::SpeedModel::size_independent, 600},    // sparse
+    };
+    double z_sum = 0;
+    int n = 0;
+    for (const Variant& v : variants) {
+        model::Case c = model::default_case();
+        c.powder.grains = v.grains;
+        c.process.carrier_gas_m3_s = v.gas_l_min * units::litre_per_min;
+        c.powder.radius_m = v.radius_um * units::um;
+        c.process.deposition_rate_kg_s = v.rate_g_min * units::gram_per_min;
+        c.process.dispersion_rad = v.dispersion_deg * units::deg;
+        c.process.speed_model = v.speed;
+        c.run.engine = model::EngineKind::reference;
+        RunOptions o;
+        o.keep_contacts = false;
+        const RunResult ref = run_case(c, o);
+        c.run.engine = model::EngineKind::fast;
+        const RunResult fast = run_case(c, o);
+        for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
+            const double se = std::hypot(ref.standoffs[s].standard_error, fast.standoffs[s].standard_error);
+            const double diff = fast.standoffs[s].fraction - ref.standoffs[s].fraction;
+            EXPECT_LT(std::abs(diff), 3 * se + 0.01)
+                << v.gas_l_min << " L/min " << v.radius_um << " um: ref " << ref.standoffs[s].fraction << " fast "
+                << fast.standoffs[s].fraction;
+            if (se > 0) {
+                z_sum += diff / se;
+                ++n;
+            }
+        }
+    }
+    // No bias: the mean difference in units of its error stays within 3/sqrt(n).
+    ASSERT_GT(n, 0);
+    EXPECT_LT(std::abs(z_sum / n), 3.0 / std::sqrt(n));
+}
