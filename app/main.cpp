@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
     dedstream::app::add_run_command(app, exit_code);
     dedstream::app::add_collide_command(app, exit_code);
     dedstream::app::add_keys_command(app, exit_code);
+    dedstream::app::add_sweep_command(app, exit_code);
+    dedstream::app::add_reproduce_command(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,6 +1,6 @@
 # Speed is measured here, never in unit tests.
-add_executable(engine_throughput engine_throughput.cpp)
-target_link_libraries(engine_throughput PRIVATE dedstream_lib)
+add_executable(engine_compare engine_compare.cpp)
+target_link_libraries(engine_compare PRIVATE dedstream_lib)
 
 find_package(benchmark REQUIRED)
 add_executable(kernels_bench kernels_bench.cpp)

@@ -44,7 +44,7 @@ for k in ["grains", "seed", "engine", "collided_fraction", "contacts", "mean_reb
           "simulated_seconds", "wall_seconds"]:
     assert k in d, k
 assert set(d["collided_fraction"]) == {"13", "16.5", "20"}, d["collided_fraction"]
-assert d["grains"] == 60 and d["engine"] == "reference"
+assert d["grains"] == 60 and d["engine"] == "fast"
 PY
 then passes=$((passes+1)); else echo "FAIL run_json"; cat "$tmp/run.json"; fails=$((fails+1)); fi
 

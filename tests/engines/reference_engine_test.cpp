@@ -18,6 +18,7 @@ namespace {
 model::Case dense_case(std::int64_t grains = 300) {
     model::Case c = model::default_case();
     c.powder.grains = grains;
+    c.run.engine = model::EngineKind::reference;
     return c;
 }
 

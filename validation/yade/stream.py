@@ -99,6 +99,21 @@ def read_inflow(path):
     return rows
 
 
+def time_since_touch(d, w, R, max_back):
+    """s in [0, max_back] with |d - w s| = R, the later root (overlapping now, apart before)."""
+    a = w.dot(w)
+    b = d.dot(w)
+    c = d.dot(d) - R * R
+    disc = b * b - a * c
+    if a <= 0.0 or disc < 0.0:
+        return 0.0
+    root = math.sqrt(disc)
+    q = b + math.copysign(root, b)
+    s1 = q / a
+    s2 = c / q if q != 0.0 else s1
+    return min(max(max(s1, s2), 0.0), max_back)
+
+
 def ang_deg(u, v):
     nu, nv = u.norm(), v.norm()
     if nu == 0 or nv == 0:
@@ -168,11 +183,26 @@ def main():
             if swapped:
                 g1, g2, v1, v2 = g2, g1, v2, v1
             cp = I.geom.contactPoint
+            # Interpolated onset (as dedstream reports it): the positions x_k of this step are
+            # pos - vel*dt (Newton did x += v dt), the drift into x_k ran at the velocities before
+            # Newton; the overlap began `back` seconds before t_k on that straight drift.
+            ra, rb = O.bodies[I.id1].shape.radius, O.bodies[I.id2].shape.radius
+            xa = O.bodies[I.id1].state.pos - O.bodies[I.id1].state.vel * dt
+            xb = O.bodies[I.id2].state.pos - O.bodies[I.id2].state.vel * dt
+            va0, vb0 = vel_before_newton(I.id1), vel_before_newton(I.id2)
+            back = time_since_touch(xb - xa, vb0 - va0, ra + rb, dt)
+            ta, tb = xa - va0 * back, xb - vb0 * back
+            if grain_of[I.id1] < grain_of[I.id2]:
+                cpi = ta + (tb - ta).normalized() * ra
+            else:
+                cpi = tb + (ta - tb).normalized() * rb
             rec = {
                 'grain1': g1, 'grain2': g2, 'swapped': swapped,
                 'onset_step': k, 'onset_time_s': k * dt,
                 'x': cp[0], 'y': cp[1], 'z': cp[2],
                 'penetration_onset_m': I.geom.penetrationDepth,
+                'onset_time_interp_s': k * dt - back,
+                'point_interp': cpi,
                 'insertion_overlap': (born[I.id1] == k or born[I.id2] == k),
                 'v1_before': v1, 'v2_before': v2,
                 'end_step': None, 'ended_by': None,
@@ -261,12 +291,14 @@ def main():
 
     with open(os.path.join(a.out, 'contacts_detail.csv'), 'w') as fh:
         fh.write('grain1,grain2,onset_step,end_step,ended_by,insertion_overlap,penetration_onset_m,'
-                 'v1b_x,v1b_y,v1b_z,v2b_x,v2b_y,v2b_z,v1a_x,v1a_y,v1a_z,v2a_x,v2a_y,v2a_z\n')
+                 'v1b_x,v1b_y,v1b_z,v2b_x,v2b_y,v2b_z,v1a_x,v1a_y,v1a_z,v2a_x,v2a_y,v2a_z,'
+                 'onset_time_interp_s,xi_m,yi_m,zi_m\n')
         for r in finished:
             fh.write(','.join([str(r['grain1']), str(r['grain2']), str(r['onset_step']),
                                '' if r['end_step'] is None else str(r['end_step']), str(r['ended_by']),
                                str(int(r['insertion_overlap'])), '%.17g' % r['penetration_onset_m']] +
-                              vs(r['v1_before']) + vs(r['v2_before']) + vs(r['v1_after']) + vs(r['v2_after'])) +
+                              vs(r['v1_before']) + vs(r['v2_before']) + vs(r['v1_after']) + vs(r['v2_after']) +
+                              ['%.17g' % r['onset_time_interp_s']] + vs(r['point_interp'])) +
                      '\n')
 
     frac = {}

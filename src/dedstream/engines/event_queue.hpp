@@ -1,10 +1,11 @@
 #pragma once
-// The fast engine's agenda: a binary min-heap of predicted events with lazy
-// invalidation (DynamO's scheme). An event carries the trajectory counters of
+// The fast engine's agenda: predicted events with lazy invalidation
+// (DynamO's scheme). An event carries the trajectory counters of
 // its grains at prediction time; a grain's counter changes whenever its
 // trajectory does, which silently voids every older event about it.
 #include <cstdint>
-#include <queue>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace dedstream::engines {
@@ -40,20 +41,42 @@ inline Event make_event(EventKind kind, double time, std::int64_t a = -1, std::i
     return e;
 }
 
+// A calendar queue (Brown 1988): events fall into buckets of `width` seconds;
+// only the current bucket is kept as a (small, cache-resident) binary heap,
+// the next few thousand buckets are plain vectors, and events beyond them wait
+// in an overflow heap. Push and pop cost O(1) on average instead of O(log n)
+// on a heap of every grain's next crossing. The order of events is the same
+// total order as a single heap's: (time, kind, sequence).
 class EventQueue {
 public:
+    explicit EventQueue(double bucket_width_s = 1e-7, std::size_t buckets = 4096)
+        : width_(bucket_width_s), ring_(buckets) {}
+
     void push(Event e) {
         e.order |= next_sequence_++;  // ties: kind first, then order of prediction (deterministic)
-        heap_.push(e);
+        ++size_;
+        const std::int64_t b = bucket_of(e.time);
+        if (b <= current_) {
+            current_heap_.push_back(e);
+            std::push_heap(current_heap_.begin(), current_heap_.end(), Later{});
+        } else if (b < current_ + static_cast<std::int64_t>(ring_.size())) {
+            ring_[static_cast<std::size_t>(b) % ring_.size()].push_back(e);
+            ++in_ring_;
+        } else {
+            overflow_.push_back(e);
+            std::push_heap(overflow_.begin(), overflow_.end(), Later{});
+        }
     }
-    const Event& top() const { return heap_.top(); }
+    bool empty() const { return size_ == 0; }
+    std::size_t size() const { return size_; }
     Event pop() {
-        Event e = heap_.top();
-        heap_.pop();
+        while (current_heap_.empty()) advance();
+        std::pop_heap(current_heap_.begin(), current_heap_.end(), Later{});
+        Event e = current_heap_.back();
+        current_heap_.pop_back();
+        --size_;
         return e;
     }
-    bool empty() const { return heap_.empty(); }
-    std::size_t size() const { return heap_.size(); }
 
 private:
     struct Later {
@@ -62,7 +85,42 @@ private:
             return x.order > y.order;
         }
     };
-    std::priority_queue<Event, std::vector<Event>, Later> heap_;
+    std::int64_t bucket_of(double t) const { return static_cast<std::int64_t>(std::floor(t / width_)); }
+
+    // Makes the next non-empty bucket current.
+    void advance() {
+        if (in_ring_ == 0 && !overflow_.empty())
+            current_ = std::max(current_ + 1, bucket_of(overflow_.front().time));  // jump over empty time
+        else
+            ++current_;
+        auto& slot = ring_[static_cast<std::size_t>(current_) % ring_.size()];
+        in_ring_ -= slot.size();
+        current_heap_.swap(slot);
+        slot.clear();
+        // Overflow events that now fall within reach of the ring.
+        const std::int64_t horizon = current_ + static_cast<std::int64_t>(ring_.size());
+        while (!overflow_.empty() && bucket_of(overflow_.front().time) < horizon) {
+            std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
+            const Event e = overflow_.back();
+            overflow_.pop_back();
+            const std::int64_t b = bucket_of(e.time);
+            if (b <= current_) {
+                current_heap_.push_back(e);
+            } else {
+                ring_[static_cast<std::size_t>(b) % ring_.size()].push_back(e);
+                ++in_ring_;
+            }
+        }
+        std::make_heap(current_heap_.begin(), current_heap_.end(), Later{});
+    }
+
+    double width_;
+    std::vector<std::vector<Event>> ring_;
+    std::vector<Event> current_heap_;
+    std::vector<Event> overflow_;  // a heap
+    std::int64_t current_ = -1;
+    std::size_t in_ring_ = 0;
+    std::size_t size_ = 0;
     std::uint64_t next_sequence_ = 0;
 };
 

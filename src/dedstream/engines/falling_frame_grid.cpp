@@ -5,8 +5,9 @@
 
 namespace dedstream::engines {
 
-FallingFrameGrid::FallingFrameGrid(double cell_size_m, std::size_t bucket_hint, std::size_t max_grains)
-    : cell_(cell_size_m),
+FallingFrameGrid::FallingFrameGrid(const Vec3& edge_m, std::size_t bucket_hint, std::size_t max_grains)
+    : edge_(edge_m),
+      inv_edge_{1.0 / edge_m.x, 1.0 / edge_m.y, 1.0 / edge_m.z},
       next_(max_grains, -1),
       prev_(max_grains, -1),
       key_(max_grains, 0),

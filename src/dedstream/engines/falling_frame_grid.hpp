@@ -17,12 +17,16 @@ using Cell = std::array<std::int64_t, 3>;
 
 class FallingFrameGrid {
 public:
-    FallingFrameGrid(double cell_size_m, std::size_t bucket_hint, std::size_t max_grains);
+    // Cells are boxes of edge (e.x, e.y, e.z); the smallest edge must be at
+    // least the largest contact distance. Along the stream (z) a longer edge
+    // means fewer crossings.
+    FallingFrameGrid(const Vec3& edge_m, std::size_t bucket_hint, std::size_t max_grains);
 
-    double cell_size() const { return cell_; }
+    const Vec3& edge() const { return edge_; }
     Cell cell_of(const Vec3& X) const {
-        return {static_cast<std::int64_t>(std::floor(X.x / cell_)), static_cast<std::int64_t>(std::floor(X.y / cell_)),
-                static_cast<std::int64_t>(std::floor(X.z / cell_))};
+        return {static_cast<std::int64_t>(std::floor(X.x * inv_edge_.x)),
+                static_cast<std::int64_t>(std::floor(X.y * inv_edge_.y)),
+                static_cast<std::int64_t>(std::floor(X.z * inv_edge_.z))};
     }
     const Cell& cell(std::int64_t grain) const { return cell_of_grain_[static_cast<std::size_t>(grain)]; }
 
@@ -72,7 +76,8 @@ private:
     void link(std::int64_t grain);
     void unlink(std::int64_t grain);
 
-    double cell_;
+    Vec3 edge_;
+    Vec3 inv_edge_;
     int shift_;
     std::vector<std::int64_t> head_;
     std::vector<std::int64_t> next_, prev_;

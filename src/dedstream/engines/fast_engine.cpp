@@ -54,10 +54,11 @@ public:
           box_(DomainBox::of(c)),
           source_(supply),
           stepper_(config_, observer),
-          grid_(2.0 * c.powder.radius_m * cell_factor,
+          grid_(Vec3{1.0, 1.0, cell_stretch_z} * (2.0 * c.powder.radius_m * cell_factor),
                 2 * std::min<std::size_t>(expected_in_flight(c, inflow::grain_speed_m_s(c)),
                                           static_cast<std::size_t>(supply.total())),
                 static_cast<std::size_t>(supply.total())),
+          queue_(64.0 * config_.timestep_s),
           total_(supply.total()),
           state_(static_cast<std::size_t>(total_), GrainState::pending),
           counter_(static_cast<std::size_t>(total_), 0),
@@ -70,6 +71,8 @@ public:
     // Cell edge over grain diameter. Larger cells mean fewer crossings but more
     // neighbours per crossing; bench/fast_engine_bench measures the trade-off.
     static constexpr double cell_factor = 4.0;
+    // Cells are this much longer along z, the stream's direction: fewer crossings.
+    static constexpr double cell_stretch_z = 4.0;
 
 private:
     void schedule_next_insertion();
@@ -225,13 +228,13 @@ void FastRun::predict_crossing(std::int64_t g, double t_now) {
     const auto i = static_cast<std::size_t>(g);
     const FreeFlight& f = flight_[i];
     const Cell& c = grid_.cell(g);
-    const double edge = grid_.cell_size();
+    const double edges[3] = {grid_.edge().x, grid_.edge().y, grid_.edge().z};
     double best = std::numeric_limits<double>::infinity();
     int axis = -1;
     const double U[3] = {f.U.x, f.U.y, f.U.z}, P[3] = {f.P.x, f.P.y, f.P.z};
     for (int a = 0; a < 3; ++a) {
         if (U[a] == 0.0) continue;
-        const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edge;
+        const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edges[a];
         const double t = std::max((wall - P[a]) / U[a], t_now);
         if (t < best) {
             best = t;

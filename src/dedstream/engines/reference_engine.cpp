@@ -45,7 +45,21 @@ void insert_grain(TimeStepper& stepper, inflow::GrainSupply& source, inflow::Inf
     }
     stepper.add_grain(g.id, p, g.velocity + gravity * (tau - 0.5 * dt), g.radius_m);
     obs.on_grain_inserted(g.id, g.time_s, g.position, g.velocity);
+    obs.on_free_flight(g.id, g.time_s, g.position, g.velocity);
     ++stats.grains_inserted;
+}
+
+// Grains whose contacts all ended fly freely again from this grid point; the
+// state reported is the one the fast engine starts its parabola from.
+void report_free_flights(const TimeStepper& stepper, observe::Observer& obs) {
+    const Vec3 gravity{0.0, 0.0, standard_gravity_m_s2};
+    for (const std::int64_t grain : stepper.released_in_last_step()) {
+        const auto slot = stepper.slot_of_grain(grain);
+        if (!slot) continue;  // left the box in the same step
+        const GrainStore& g = stepper.grains();
+        obs.on_free_flight(grain, stepper.time_s(), g.position(*slot),
+                           g.velocity(*slot) + gravity * (0.5 * stepper.timestep_s()));
+    }
 }
 
 }  // namespace
@@ -77,6 +91,7 @@ RunStats ReferenceEngine::run(const model::Case& c, inflow::GrainSupply& source,
         stepper.step();
         ++stats.steps;
         stats.grains_left += remove_escaped_grains(stepper, box, observer, scratch);
+        report_free_flights(stepper, observer);
         if (progress && (stats.steps & 4095) == 0)
             progress->update(static_cast<double>(stats.grains_left) / total, stepper.time_s());
     }

@@ -86,6 +86,7 @@ void TimeStepper::rebuild_neighbours() {
 }
 
 void TimeStepper::step() {
+    released_.clear();
     compute_contact_forces();
     end_stale_contacts();
     kick_and_drift();
@@ -189,6 +190,7 @@ void TimeStepper::end_contact(std::size_t index, bool by_exit) {
     const Vec3 xa = store_.position(a), xb = store_.position(b);
     const Vec3 va = store_.velocity(a), vb = store_.velocity(b);
     observe::ContactRecord& r = c.record;
+    const std::int64_t grain_i = c.grain_i, grain_j = c.grain_j;
     double back = 0.0;
     if (!by_exit)  // the pair separated during the last drift: find the instant
         back = contact::time_since_separation(xb - xa, vb - va, store_.radius[a] + store_.radius[b],
@@ -207,6 +209,13 @@ void TimeStepper::end_contact(std::size_t index, bool by_exit) {
         contact_index_[pair_key(contacts_[index].grain_i, contacts_[index].grain_j)] = index;
     }
     contacts_.pop_back();
+    if (by_exit) return;
+    for (const std::int64_t grain : {grain_i, grain_j}) {
+        const bool still_touching = std::any_of(contacts_.begin(), contacts_.end(), [&](const ActiveContact& other) {
+            return other.grain_i == grain || other.grain_j == grain;
+        });
+        if (!still_touching) released_.push_back(grain);
+    }
 }
 
 void TimeStepper::remove_grain(std::size_t slot) {

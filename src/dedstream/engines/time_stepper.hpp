@@ -59,6 +59,8 @@ public:
     std::optional<std::size_t> slot_of_grain(std::int64_t grain) const;
     // Grains in flight that are in no contact (after the last step's force loop).
     std::vector<std::int64_t> grains_without_contacts() const;
+    // Grains whose last open contact ended during the last step (not by exit).
+    const std::vector<std::int64_t>& released_in_last_step() const { return released_; }
 
 private:
     struct ActiveContact {
@@ -99,6 +101,7 @@ private:
     std::unordered_map<std::uint64_t, std::size_t> contact_index_;
     std::unordered_map<std::int64_t, std::size_t> slot_of_grain_;
     std::vector<std::size_t> touched_;  // slots that received a contact force this step
+    std::vector<std::int64_t> released_;
 };
 
 }  // namespace dedstream::engines

@@ -358,6 +358,31 @@ toml::table read_case_file(const std::filesystem::path& path) {
     }
 }
 
+namespace {
+// Splits "section.key", or explains what is expected.
+std::pair<std::string, std::string> split_key(std::string_view dotted, std::string_view context) {
+    const std::string key(dotted);
+    const auto dot = key.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos)
+        throw CaseError(fmt::format("invalid {} key '{}': expected section.key, with section one of: {}", context, key,
+                                    section_names()));
+    return {key.substr(0, dot), key.substr(dot + 1)};
+}
+
+toml::table& section_of(toml::table& table, const std::string& section) {
+    toml::node_view<toml::node> slot = table[section];
+    if (slot && !slot.is_table()) throw CaseError(fmt::format("invalid case: [{}] must be a table", section));
+    if (!slot) table.insert(section, toml::table{});
+    return *table[section].as_table();
+}
+}  // namespace
+
+void assign_key(toml::table& table, std::string_view dotted_key, const toml::node& value) {
+    const auto [section, name] = split_key(dotted_key, "case");
+    toml::table& sec = section_of(table, section);
+    value.visit([&](const auto& v) { sec.insert_or_assign(name, v); });
+}
+
 void apply_override(toml::table& table, std::string_view assignment) {
     const auto eq = assignment.find('=');
     if (eq == std::string_view::npos)
@@ -366,16 +391,8 @@ void apply_override(toml::table& table, std::string_view assignment) {
     std::string key(assignment.substr(0, eq));
     std::string text(assignment.substr(eq + 1));
     while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
-    const auto dot = key.find('.');
-    if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos)
-        throw CaseError(fmt::format("invalid --set key '{}': expected section.key, one of: {}", key,
-                                    section_names()));
-    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
-    toml::node_view<toml::node> slot = table[section];
-    if (slot && !slot.is_table())
-        throw CaseError(fmt::format("invalid case: [{}] must be a table", section));
-    if (!slot) table.insert(section, toml::table{});
-    toml::table& sec = *table[section].as_table();
+    const auto [section, name] = split_key(key, "--set");
+    toml::table& sec = section_of(table, section);
     try {
         toml::table parsed = toml::parse("v = " + text);
         sec.insert_or_assign(name, *parsed["v"].node());

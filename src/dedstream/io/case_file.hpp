@@ -30,6 +30,9 @@ toml::table parse_case_text(std::string_view text, std::string_view source_name)
 // not one (a bare word like medium) is taken as a string.
 void apply_override(toml::table& table, std::string_view assignment);
 
+// Sets "section.key" to a TOML value (as --set does, without the parsing).
+void assign_key(toml::table& table, std::string_view dotted_key, const toml::node& value);
+
 // Validates every key and builds the case. Unset keys keep the built-in
 // default (the paper's nozzle, material and densest case); a preset key
 // (nozzle.preset, powder.material) fills its section before explicit keys.

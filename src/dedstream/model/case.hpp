@@ -51,7 +51,7 @@ enum class EngineKind { reference, fast };
 
 struct RunSettings {
     std::uint64_t seed = 1;
-    EngineKind engine = EngineKind::reference;
+    EngineKind engine = EngineKind::fast;
     double timestep_factor = 1.0;  // f in dt = f r_min sqrt(rho/E)
 };
 

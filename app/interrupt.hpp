@@ -1,0 +1,34 @@
+#pragma once
+// Ctrl-C for long commands: the first SIGINT asks the work to stop after what
+// is running now (finished points are kept); a second one ends the process.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+
+namespace dedstream::app {
+
+const std::atomic<bool>& interrupt_flag();
+
+class InterruptGuard {
+public:
+    InterruptGuard();
+    ~InterruptGuard();
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+};
+
+// Progress over a count of items (sweep points), with an ETA, on stderr.
+class SweepProgress {
+public:
+    SweepProgress(bool enabled, const char* unit);
+    void update(std::int64_t done, std::int64_t total);
+    void finish();
+
+private:
+    bool enabled_, tty_, shown_ = false;
+    const char* unit_;
+    std::chrono::steady_clock::time_point start_, last_;
+    std::int64_t first_done_ = -1;
+};
+
+}  // namespace dedstream::app

@@ -1,0 +1,102 @@
+// Engine speed, measured: the fast and the reference engine side by side on
+// the same cases, then the fast engine's cost against the number of grains.
+//
+//   build/bench/engine_compare [--grains N] [--max-grains M] [--skip-reference]
+//
+// Part 1 runs each case with both engines (same seed, same inflow) and prints
+// wall time, grain-steps, speed-up and the collided fractions of both.
+// Part 2 runs the default case with the fast engine for G = 1e3 .. M and
+// prints wall time per grain and the process's peak resident memory.
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/model/presets.hpp"
+#include "dedstream/simulation.hpp"
+
+using namespace dedstream;
+
+namespace {
+
+struct Point {
+    const char* label;
+    double gas_l_min, radius_um, rate_g_min;
+};
+
+model::Case make_case(const Point& p, std::int64_t grains, model::EngineKind engine) {
+    model::Case c = model::default_case();
+    c.powder.grains = grains;
+    c.process.carrier_gas_m3_s = p.gas_l_min * units::litre_per_min;
+    c.powder.radius_m = p.radius_um * units::um;
+    c.process.deposition_rate_kg_s = p.rate_g_min * units::gram_per_min;
+    c.run.engine = engine;
+    return c;
+}
+
+RunResult run(const model::Case& c) {
+    RunOptions o;
+    o.keep_contacts = false;
+    return run_case(c, o);
+}
+
+double peak_rss_mib() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::int64_t grains = 10000, max_grains = 1000000;
+    bool skip_reference = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--grains" && i + 1 < argc) grains = std::atoll(argv[++i]);
+        else if (a == "--max-grains" && i + 1 < argc) max_grains = std::atoll(argv[++i]);
+        else if (a == "--skip-reference") skip_reference = true;
+        else {
+            std::fprintf(stderr, "usage: engine_compare [--grains N] [--max-grains M] [--skip-reference]\n");
+            return 2;
+        }
+    }
+    const std::vector<Point> points = {
+        {"densest: 2 L/min, 15 um, 50 g/min", 2, 15, 50},
+        {"default: 4 L/min, 15 um, 50 g/min", 4, 15, 50},
+        {"sparse:  8 L/min, 75 um, 10 g/min", 8, 75, 10},
+    };
+
+    std::printf("Part 1: fast vs reference engine, %lld grains, same seed and inflow (one core each)\n",
+                static_cast<long long>(grains));
+    std::printf("%-36s %-9s %9s %12s %11s %8s %8s %9s\n", "case", "engine", "wall s", "steps", "grain-steps",
+                "f13", "f20", "speed-up");
+    for (const Point& p : points) {
+        const RunResult fast = run(make_case(p, grains, model::EngineKind::fast));
+        std::printf("%-36s %-9s %9.3f %12lld %11.4g %8.4f %8.4f %9s\n", p.label, "fast", fast.wall_seconds,
+                    static_cast<long long>(fast.stats.steps), static_cast<double>(fast.stats.grain_steps),
+                    fast.standoffs[0].fraction, fast.standoffs[1].fraction, "");
+        if (skip_reference) continue;
+        const RunResult ref = run(make_case(p, grains, model::EngineKind::reference));
+        std::printf("%-36s %-9s %9.3f %12lld %11.4g %8.4f %8.4f %8.0fx\n", "", "reference", ref.wall_seconds,
+                    static_cast<long long>(ref.stats.steps), static_cast<double>(ref.stats.grain_steps),
+                    ref.standoffs[0].fraction, ref.standoffs[1].fraction, ref.wall_seconds / fast.wall_seconds);
+        std::fflush(stdout);
+    }
+
+    std::printf("\nPart 2: fast engine against the number of grains (default case)\n");
+    std::printf("%10s %10s %14s %14s %10s %10s %14s\n", "grains", "wall s", "us per grain", "events/grain", "f13",
+                "f20", "peak RSS MiB");
+    for (std::int64_t g = 1000; g <= max_grains; g *= 10) {
+        const RunResult r = run(make_case(points[1], g, model::EngineKind::fast));
+        std::printf("%10lld %10.3f %14.2f %14.1f %10.4f %10.4f %14.1f\n", static_cast<long long>(g), r.wall_seconds,
+                    1e6 * r.wall_seconds / static_cast<double>(g),
+                    static_cast<double>(r.stats.events) / static_cast<double>(g), r.standoffs[0].fraction,
+                    r.standoffs[1].fraction, peak_rss_mib());
+        std::fflush(stdout);
+    }
+    return 0;
+}

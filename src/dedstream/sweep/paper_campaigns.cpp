@@ -1,0 +1,69 @@
+#include "dedstream/sweep/paper_campaigns.hpp"
+
+#include <algorithm>
+
+#include "dedstream/io/case_file.hpp"
+
+namespace dedstream::sweep {
+
+namespace {
+
+toml::array radii() { return toml::array{15, 25, 35, 45, 55, 65, 75}; }
+toml::array rates() { return toml::array{10, 15, 20, 25, 30, 35, 40, 45, 50}; }
+
+bool wanted(const std::vector<int>& figures, int f) {
+    return std::find(figures.begin(), figures.end(), f) != figures.end();
+}
+
+
+void set(toml::table& t, const char* key, const toml::node& value) { io::assign_key(t, key, value); }
+
+}  // namespace
+
+std::vector<Campaign> paper_sweeps(const toml::table& base, const std::vector<int>& figures) {
+    std::vector<Campaign> out;
+    if (wanted(figures, 4)) {
+        Campaign c{"fig4", "Fig. 4: collided fraction, medium dispersion, size-independent speeds", {base, {}}};
+        set(c.spec.base, "process.dispersion", toml::value<std::string>("medium"));
+        set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
+        c.spec.axes = {{"process.carrier_gas_l_min", toml::array{2, 4, 6, 8}},
+                       {"powder.radius_um", radii()},
+                       {"process.deposition_rate_g_min", rates()}};
+        out.push_back(std::move(c));
+    }
+    if (wanted(figures, 5)) {
+        Campaign c{"fig5", "Fig. 5: 4 L/min, medium dispersion, size-independent vs size-dependent speeds", {base, {}}};
+        set(c.spec.base, "process.carrier_gas_l_min", toml::value<std::int64_t>(4));
+        set(c.spec.base, "process.dispersion", toml::value<std::string>("medium"));
+        c.spec.axes = {{"process.speed_model", toml::array{"size-independent", "size-dependent"}},
+                       {"powder.radius_um", radii()},
+                       {"process.deposition_rate_g_min", rates()}};
+        out.push_back(std::move(c));
+    }
+    if (wanted(figures, 6)) {
+        Campaign c{"fig6", "Fig. 6: 4 L/min, size-independent speeds, three dispersions", {base, {}}};
+        set(c.spec.base, "process.carrier_gas_l_min", toml::value<std::int64_t>(4));
+        set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
+        c.spec.axes = {{"process.dispersion", toml::array{"none", "medium", "strong"}},
+                       {"powder.radius_um", radii()},
+                       {"process.deposition_rate_g_min", rates()}};
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+std::vector<NamedCase> density_runs(const toml::table& base) {
+    std::vector<NamedCase> out;
+    for (const char* d : {"none", "medium", "strong"}) {
+        toml::table t = base;
+        set(t, "process.carrier_gas_l_min", toml::value<std::int64_t>(4));
+        set(t, "process.deposition_rate_g_min", toml::value<std::int64_t>(50));
+        set(t, "powder.radius_um", toml::value<std::int64_t>(15));
+        set(t, "process.speed_model", toml::value<std::string>("size-independent"));
+        set(t, "process.dispersion", toml::value<std::string>(d));
+        out.push_back({d, io::build_case(t)});
+    }
+    return out;
+}
+
+}  // namespace dedstream::sweep

@@ -1,0 +1,164 @@
+#include "dedstream/sweep/sweep_spec.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "dedstream/core/random.hpp"
+#include "dedstream/io/case_file.hpp"
+
+namespace dedstream::sweep {
+
+namespace {
+
+using io::CaseError;
+
+// FNV-1a: a stable 64-bit hash of text (std::hash is not stable across platforms).
+std::uint64_t fnv1a(std::string_view text) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (unsigned char c : text) {
+        h ^= c;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+// Flattens {"a.b" = v} and {a = {b = v}} alike into ("a.b", v), in file order.
+void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+    std::vector<std::pair<std::string, const toml::node*>> here;
+    for (const auto& [k, v] : t) here.emplace_back(std::string(k.str()), &v);
+    std::sort(here.begin(), here.end(), [&](const auto& a, const auto& b) {
+        const auto& sa = t.get(a.first)->source().begin;
+        const auto& sb = t.get(b.first)->source().begin;
+        return sa.line != sb.line ? sa.line < sb.line : sa.column < sb.column;
+    });
+    for (const auto& [k, v] : here) {
+        const std::string name = prefix.empty() ? k : prefix + "." + k;
+        if (v->is_table() && name.find('.') == std::string::npos)
+            flatten(*v->as_table(), name, out);
+        else
+            out.emplace_back(name, v);
+    }
+}
+
+SweepSpec build_spec(const toml::table& file, std::string_view source, const std::filesystem::path& base_dir,
+                     const std::vector<std::string>& sets) {
+    for (const auto& [k, v] : file) {
+        const std::string key(k.str());
+        if (key != "base" && key != "grid" && key != "set")
+            throw CaseError(fmt::format("{}: unknown sweep key '{}' (allowed: base, [grid], [set])", source, key));
+    }
+    SweepSpec spec;
+    if (const toml::node* b = file.get("base")) {
+        const auto* path = b->as_string();
+        if (!path) throw CaseError(fmt::format("{}: invalid value for base (allowed: a path to a case file)", source));
+        std::filesystem::path p(path->get());
+        if (p.is_relative()) p = base_dir / p;
+        spec.base = io::read_case_file(p);
+    }
+    if (const toml::node* s = file.get("set")) {
+        if (!s->is_table()) throw CaseError(fmt::format("{}: [set] must be a table of case keys", source));
+        std::vector<std::pair<std::string, const toml::node*>> items;
+        flatten(*s->as_table(), "", items);
+        for (const auto& [key, value] : items) io::assign_key(spec.base, key, *value);
+    }
+    for (const auto& s : sets) io::apply_override(spec.base, s);
+    const toml::node* g = file.get("grid");
+    if (!g || !g->is_table() || g->as_table()->empty())
+        throw CaseError(fmt::format("{}: a sweep needs a [grid] table of case keys and lists of values", source));
+    std::vector<std::pair<std::string, const toml::node*>> items;
+    flatten(*g->as_table(), "", items);
+    for (const auto& [key, value] : items) {
+        const toml::array* list = value->as_array();
+        if (!list || list->empty())
+            throw CaseError(fmt::format("{}: invalid grid entry {} (allowed: a non-empty list of values)", source, key));
+        spec.axes.push_back({key, *list});
+    }
+    return spec;
+}
+
+}  // namespace
+
+std::string value_text(const toml::node& value) {
+    if (auto s = value.as_string()) return s->get();
+    if (auto i = value.as_integer()) return std::to_string(i->get());
+    if (auto f = value.as_floating_point()) return io::short_number(f->get());
+    if (auto b = value.as_boolean()) return b->get() ? "true" : "false";
+    if (auto a = value.as_array()) {
+        std::string out = "[";
+        for (std::size_t i = 0; i < a->size(); ++i) out += (i ? " " : "") + value_text(*a->get(i));
+        return out + "]";
+    }
+    return "?";
+}
+
+SweepSpec parse_sweep_text(std::string_view text, std::string_view source_name, const std::filesystem::path& base_dir,
+                           const std::vector<std::string>& sets) {
+    try {
+        return build_spec(toml::parse(text, source_name), source_name, base_dir, sets);
+    } catch (const toml::parse_error& e) {
+        throw CaseError(fmt::format("{}:{}:{}: malformed sweep file: {}", source_name, e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+    }
+}
+
+SweepSpec read_sweep_file(const std::filesystem::path& path, const std::vector<std::string>& sets) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw CaseError(fmt::format("cannot read sweep file {}: no such file", path.string()));
+    try {
+        return build_spec(toml::parse_file(path.string()), path.string(), path.parent_path(), sets);
+    } catch (const toml::parse_error& e) {
+        throw CaseError(fmt::format("{}:{}:{}: malformed sweep file: {}", path.string(), e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+    }
+}
+
+std::uint64_t derive_seed(std::uint64_t base_seed, const std::vector<std::pair<std::string, std::string>>& values) {
+    auto sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    std::string canonical;
+    for (const auto& [k, v] : sorted) canonical += k + "=" + v + "\n";
+    RandomGenerator rng(base_seed, RandomStream::sweep_points, fnv1a(canonical));
+    return rng.next_u64() >> 1;  // a valid run.seed (63 bits)
+}
+
+std::vector<SweepPoint> expand(const SweepSpec& spec) {
+    const model::Case base = io::build_case(spec.base);  // the base itself must be valid
+    const bool seed_on_grid =
+        std::any_of(spec.axes.begin(), spec.axes.end(), [](const GridAxis& a) { return a.key == "run.seed"; });
+    std::size_t total = 1;
+    for (const auto& a : spec.axes) total *= a.values.size();
+    std::vector<SweepPoint> points;
+    points.reserve(total);
+    std::vector<std::size_t> index(spec.axes.size(), 0);
+    for (std::size_t n = 0; n < total; ++n) {
+        toml::table t = spec.base;
+        SweepPoint p;
+        for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+            const toml::node& v = *spec.axes[a].values.get(index[a]);
+            io::assign_key(t, spec.axes[a].key, v);
+            p.values.emplace_back(spec.axes[a].key, value_text(v));
+        }
+        try {
+            p.case_ = io::build_case(t);
+        } catch (const CaseError& e) {
+            std::string where;
+            for (const auto& [k, v] : p.values) where += (where.empty() ? "" : ", ") + k + " = " + v;
+            throw CaseError(fmt::format("sweep point ({}): {}", where, e.what()));
+        }
+        if (!seed_on_grid) p.case_.run.seed = derive_seed(base.run.seed, p.values);
+        p.case_toml = io::case_to_toml(p.case_);
+        p.id = fmt::format("{:016x}", fnv1a(p.case_toml));
+        points.push_back(std::move(p));
+        // Odometer: the last axis varies fastest.
+        for (std::size_t a = spec.axes.size(); a-- > 0;) {
+            if (++index[a] < spec.axes[a].values.size()) break;
+            index[a] = 0;
+        }
+    }
+    return points;
+}
+
+}  // namespace dedstream::sweep

@@ -1,0 +1,378 @@
+#!/usr/bin/env python3
+"""Regenerate validation/yade/CROSSCHECK.md: dedstream against YADE 2023.02a.
+
+    cd validation/yade && python3 crosscheck.py [--dedstream ../../build/dedstream] [--yade yade]
+        [--skip-impacts] [--skip-streams] [--skip-speed] [--dense-full] [--repeat 3]
+
+Plain python3; needs `yade` on PATH and a built dedstream.  Not run by CI.
+Takes ~5-10 minutes (impacts ~5 s, the stream replays ~1-3 min each, the
+speed samples ~2 min); --dense-full also replays the whole 10 000-grain case in
+YADE (~30-60 min on one core; otherwise the result of an earlier full replay in
+results/crosscheck/dense/yade/summary.json is used if present).
+
+Parts (each writes its raw data under results/crosscheck/):
+  1. impacts: crosscheck_impacts.py's grid (195 cases) against impact.py;
+  2. reference table: builds nothing; checks that make_reference_table.py's cases
+     are still what tests/engines/yade_reference_test.cpp holds (informational);
+  3. streams: `dedstream run --write-inflow` with run.engine=reference and =fast,
+     the reference inflow replayed by stream.py; contacts matched pair by pair;
+  4. speed: wall seconds of the three on the same cases; YADE per step at the
+     dense case's instants (stream_sample.py) extrapolated to the whole run.
+"""
+import argparse
+import csv
+import datetime
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
+OUT = os.path.join(HERE, 'results', 'crosscheck')
+sys.path.insert(0, HERE)
+
+STANDOFFS = ('13', '20')
+BASE = ['process.carrier_gas_l_min=4', 'process.deposition_rate_g_min=50']
+STREAMS = [
+    # name, radius um, --set overrides
+    ('r45_G300_medium', 45, ['powder.grains=300', 'powder.radius_um=45'] + BASE),
+    ('r45_G300_none', 45, ['powder.grains=300', 'powder.radius_um=45', 'process.dispersion="none"'] + BASE),
+    ('r15_G200_medium', 15, ['powder.grains=200', 'powder.radius_um=15'] + BASE),
+    ('r15_G1000_medium', 15, ['powder.grains=1000', 'powder.radius_um=15'] + BASE),
+]
+DENSE = ('dense', 15, ['powder.grains=10000', 'process.carrier_gas_l_min=2'])
+MATCH_DT = 1e-10  # onset times of "the same" contact [s]
+
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, text=True, check=True, **kw)
+
+
+def margin_mm(radius_um):
+    # src/dedstream/inflow/nozzle_geometry.cpp inlet_margin_m: d/2 sin(theta) + 2 r (COAX 12V5: d = 1.5 mm, 19.25 deg)
+    return 0.5 * 1.5 * math.sin(math.radians(19.25)) + 2 * radius_um * 1e-3
+
+
+def run_dedstream(exe, sets, engine, out):
+    cmd = [exe, 'run', '--quiet', '--json', '--write-inflow', '--out', out]
+    for s in sets + ['run.engine="%s"' % engine]:
+        cmd += ['--set', s]
+    sh(cmd)
+    with open(os.path.join(out, 'summary.json')) as fh:
+        return json.load(fh)
+
+
+def run_yade_stream(yade, inflow, radius_um, out, timing=True):
+    cmd = [yade, '-n', '-x', os.path.join(HERE, 'stream.py'), '--inflow', inflow, '--out', out, '--quiet',
+           '--margin-mm', repr(margin_mm(radius_um)), '--standoffs-mm', '13,20', '--timestep-factor', '1']
+    if timing:
+        cmd.append('--timing')
+    sh(cmd)
+    with open(os.path.join(out, 'summary.json')) as fh:
+        return json.load(fh)
+
+
+def read_ded_contacts(path):
+    out = []
+    with open(path) as fh:
+        for r in csv.DictReader(fh):
+            gi, gj = int(r['grain_i']), int(r['grain_j'])
+            out.append({'pair': (min(gi, gj), max(gi, gj)), 't': float(r['onset_time_s']),
+                        'p': (float(r['x_m']), float(r['y_m']), float(r['z_m'])),
+                        'reb': tuple(float(r[k]) if r[k] not in ('', 'nan') else float('nan')
+                                     for k in (('rebound_i_deg', 'rebound_j_deg') if gi < gj else
+                                               ('rebound_j_deg', 'rebound_i_deg'))),
+                        'steps': int(r['steps']), 'exit': r['ended_by_exit'] == '1'})
+    out.sort(key=lambda c: (c['t'], c['pair']))
+    return out
+
+
+def read_yade_contacts(dirname):
+    out = []
+    with open(os.path.join(dirname, 'contacts.csv')) as fh, open(os.path.join(dirname, 'contacts_detail.csv')) as fd:
+        for r, d in zip(csv.DictReader(fh), csv.DictReader(fd)):
+            assert (r['grain1'], r['grain2']) == (d['grain1'], d['grain2'])
+            out.append({'pair': (int(r['grain1']), int(r['grain2'])), 't': float(d['onset_time_interp_s']),
+                        't_step': float(r['onset_time_s']),
+                        'p': (float(d['xi_m']), float(d['yi_m']), float(d['zi_m'])),
+                        'reb': tuple(float(r[k]) if r[k] != '' else float('nan') for k in ('rebound1_deg',
+                                                                                           'rebound2_deg')),
+                        'steps': (int(d['end_step']) - int(d['onset_step'])) if d['end_step'] else None,
+                        'exit': d['ended_by'] != 'separation'})
+    out.sort(key=lambda c: (c['t'], c['pair']))
+    return out
+
+
+def match(a, b):
+    """Leading run of identical contacts, and contacts of a with a partner in b (same pair, onset within MATCH_DT)."""
+    prefix = 0
+    max_reb = max_pos = max_dt = 0.0
+    for x, y in zip(a, b):
+        if x['pair'] != y['pair'] or abs(x['t'] - y['t']) > MATCH_DT:
+            break
+        prefix += 1
+        max_dt = max(max_dt, abs(x['t'] - y['t']))
+        max_pos = max(max_pos, math.dist(x['p'], y['p']))
+        for u, v in zip(x['reb'], y['reb']):
+            if not (math.isnan(u) or math.isnan(v)):
+                max_reb = max(max_reb, abs(u - v))
+    by_pair = {}
+    for y in b:
+        by_pair.setdefault(y['pair'], []).append(y['t'])
+    anywhere = sum(1 for x in a if any(abs(x['t'] - t) <= MATCH_DT for t in by_pair.get(x['pair'], ())))
+    first_diff = None
+    if prefix < min(len(a), len(b)):
+        x, y = a[prefix], b[prefix]
+        first_diff = {'index': prefix, 'a': [x['pair'], x['t']], 'b': [y['pair'], y['t']]}
+    return {'prefix': prefix, 'anywhere': anywhere, 'max_onset_diff_s': max_dt, 'max_point_diff_m': max_pos,
+            'max_rebound_diff_deg': max_reb, 'first_difference': first_diff}
+
+
+def agree(f1, f2, g):
+    """SPEC section 9: |f1 - f2| < 3 combined standard errors + 0.01."""
+    se = math.sqrt(2 * f1 * (1 - f1) / g + 2 * f2 * (1 - f2) / g)
+    return abs(f1 - f2) < 3 * se + 0.01, abs(f1 - f2) / se if se > 0 else 0.0
+
+
+def stream_case(a, name, radius_um, sets):
+    d = os.path.join(OUT, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    ref = run_dedstream(a.dedstream, sets, 'reference', os.path.join(d, 'reference'))
+    fast = run_dedstream(a.dedstream, sets, 'fast', os.path.join(d, 'fast'))
+    same_inflow = open(os.path.join(d, 'reference', 'inflow.csv')).read() == \
+        open(os.path.join(d, 'fast', 'inflow.csv')).read()
+    t0 = time.time()
+    yad = run_yade_stream(a.yade, os.path.join(d, 'reference', 'inflow.csv'), radius_um, os.path.join(d, 'yade'))
+    yade_process_wall = time.time() - t0
+    cr = read_ded_contacts(os.path.join(d, 'reference', 'contacts.csv'))
+    cf = read_ded_contacts(os.path.join(d, 'fast', 'contacts.csv'))
+    cy = read_yade_contacts(os.path.join(d, 'yade'))
+    res = {'name': name, 'sets': sets, 'radius_um': radius_um, 'grains': ref['grains'], 'same_inflow': same_inflow,
+           'summary': {'reference': ref, 'fast': fast, 'yade': yad}, 'yade_process_wall_s': yade_process_wall,
+           'match': {'reference_vs_yade': match(cr, cy), 'fast_vs_yade': match(cf, cy),
+                     'fast_vs_reference': match(cf, cr)},
+           'contacts': {'reference': len(cr), 'fast': len(cf), 'yade': len(cy)}}
+    # YADE's onset step is the first step after dedstream's interpolated onset instant
+    dt = yad['dt']
+    pre = res['match']['reference_vs_yade']['prefix']
+    res['onset_steps_agree'] = all(math.ceil(x['t'] / dt - 1e-9) == round(y['t_step'] / dt)
+                                   for x, y in zip(cr[:pre], cy[:pre]))
+    with open(os.path.join(d, 'crosscheck.json'), 'w') as fh:
+        json.dump(res, fh, indent=1, default=str)
+    for e in ('reference', 'fast'):  # the inflow is kept once; contacts and summaries are small
+        if e == 'fast' and same_inflow:
+            os.remove(os.path.join(d, e, 'inflow.csv'))
+    return res
+
+
+def fmt_frac(s, k):
+    return '%.4f' % s['collided_fraction'][k]
+
+
+def streams_md(rows):
+    L = ['| case | G | engine | contacts | collided 13 mm | collided 20 mm | mean rebound [deg] | wall [s] |',
+         '|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        for e in ('yade', 'reference', 'fast'):
+            s = r['summary'][e]
+            L.append('| %s | %d | %s | %d | %s | %s | %.3f | %.3g |' % (
+                r['name'], r['grains'], {'yade': 'YADE stream.py', 'reference': 'dedstream reference',
+                                         'fast': 'dedstream fast'}[e], s['contacts'], fmt_frac(s, '13'),
+                fmt_frac(s, '20'), s['mean_rebound_deg'] if s['mean_rebound_deg'] is not None else float('nan'),
+                s['wall_seconds']))
+    L += ['', 'Contact by contact (sorted by onset time; "same" = same pair and onset within %g s; dedstream\'s '
+          'onset is the interpolated touch instant, YADE\'s is computed the same way from its state at the onset '
+          'step, see stream.py):' % MATCH_DT, '',
+          '| case | comparison | contacts (a / b) | identical leading contacts | contacts of a found in b '
+          '| max onset diff in the leading run [s] | max point diff [m] | max rebound diff [deg] | first difference |',
+          '|---|---|---|---|---|---|---|---|---|']
+    names = {'reference_vs_yade': ('reference', 'yade'), 'fast_vs_yade': ('fast', 'yade'),
+             'fast_vs_reference': ('fast', 'reference')}
+    for r in rows:
+        for k, (ea, eb) in names.items():
+            m = r['match'][k]
+            fd = m['first_difference']
+            fds = '-' if fd is None else '#%d: %s t=%.12g vs %s t=%.12g' % (fd['index'], tuple(fd['a'][0]), fd['a'][1],
+                                                                           tuple(fd['b'][0]), fd['b'][1])
+            L.append('| %s | %s vs %s | %d / %d | %d | %d | %.2g | %.2g | %.2g | %s |' % (
+                r['name'], ea, eb, r['contacts'][ea], r['contacts'][eb], m['prefix'], m['anywhere'],
+                m['max_onset_diff_s'], m['max_point_diff_m'], m['max_rebound_diff_deg'], fds))
+    L += ['', 'Statistical agreement of the collided fraction (SPEC section 9: |difference| < 3 combined standard '
+          'errors + 0.01; z = difference / combined standard error):', '',
+          '| case | stand-off | YADE | reference | fast | ref-YADE z | ref agrees | fast-YADE z | fast agrees |',
+          '|---|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        for k in STANDOFFS:
+            fy = r['summary']['yade']['collided_fraction'][k]
+            fr = r['summary']['reference']['collided_fraction'][k]
+            ff = r['summary']['fast']['collided_fraction'][k]
+            ar, zr = agree(fr, fy, r['grains'])
+            af, zf = agree(ff, fy, r['grains'])
+            L.append('| %s | %s mm | %.4f | %.4f | %.4f | %.2f | %s | %.2f | %s |' % (
+                r['name'], k, fy, fr, ff, (fr - fy) and math.copysign(zr, fr - fy), 'yes' if ar else 'NO',
+                (ff - fy) and math.copysign(zf, ff - fy), 'yes' if af else 'NO'))
+    return '\n'.join(L) + '\n'
+
+
+def speed_stream_md(rows):
+    L = ['| case | G | steps (reference) | grain-steps (reference) | YADE stream.py wall [s] | YADE engines only '
+         '(sum of execTime) [s] | YADE s/grain-step | dedstream reference [s] | dedstream fast [s] '
+         '| YADE / reference | YADE / fast | YADE engines / fast |',
+         '|---|---|---|---|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        y, ref, fast = r['summary']['yade'], r['summary']['reference'], r['summary']['fast']
+        eng = sum(y.get('engine_seconds', {}).values()) if y.get('engine_seconds') else float('nan')
+        L.append('| %s | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %.3g | %.0f | %.0f | %.0f |' % (
+            r['name'], r['grains'], ref['steps'], ref['grain_steps'], y['wall_seconds'], eng,
+            y['wall_seconds_per_grain_step'], ref['wall_seconds'], fast['wall_seconds'],
+            y['wall_seconds'] / ref['wall_seconds'], y['wall_seconds'] / fast['wall_seconds'],
+            eng / fast['wall_seconds']))
+    return '\n'.join(L) + '\n'
+
+
+def dense_part(a):
+    name, radius_um, sets = DENSE
+    d = os.path.join(OUT, name)
+    os.makedirs(d, exist_ok=True)
+    summ = {}
+    for e in ('reference', 'fast'):
+        best = None
+        for _ in range(a.repeat if e == 'fast' else 1):
+            s = run_dedstream(a.dedstream, sets, e, os.path.join(d, e))
+            if best is None or s['wall_seconds'] < best['wall_seconds']:
+                best = s
+            summ.setdefault(e + '_walls', []).append(s['wall_seconds'])
+        summ[e] = best
+    inflow = os.path.join(d, 'reference', 'inflow.csv')
+    ref = summ['reference']
+    dt = ref['timestep_s']
+    # instants: while the batch enters (1/4, 1/2 of the insertion time), the end of insertion (most grains in
+    # flight), and halfway through the emptying.
+    t_ins = ref['grains'] / ref['insertion_rate_per_s']
+    times = [0.25 * t_ins, 0.5 * t_ins, t_ins, 0.5 * (t_ins + ref['simulated_seconds'])]
+    out = sh([a.yade, '-n', '-x', os.path.join(HERE, 'stream_sample.py'), '--inflow', inflow, '--time-s',
+              ','.join(repr(t) for t in times), '--steps', str(a.sample_steps), '--margin-mm',
+              repr(margin_mm(radius_um))]).stdout
+    samples = json.loads(out.strip().splitlines()[-1])
+    summ['samples'] = samples
+    # cost model t = c0 + c1 N per step (least squares over the samples), for both ways of running YADE
+    for k in ('engine', 'oracle'):
+        xs = [s['grains'] for s in samples]
+        ys = [s['%s_s_per_step' % k] for s in samples]
+        n = len(xs)
+        mx, my = sum(xs) / n, sum(ys) / n
+        c1 = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        c0 = my - c1 * mx
+        summ['%s_model' % k] = {'c0_s_per_step': c0, 'c1_s_per_grain_step': c1,
+                                'full_run_s': c0 * ref['steps'] + c1 * ref['grain_steps']}
+    full = os.path.join(d, 'yade', 'summary.json')
+    if a.dense_full:
+        run_yade_stream(a.yade, inflow, radius_um, os.path.join(d, 'yade'))
+    if os.path.exists(full):
+        with open(full) as fh:
+            summ['yade_full'] = json.load(fh)
+        cr = read_ded_contacts(os.path.join(d, 'reference', 'contacts.csv'))
+        cf = read_ded_contacts(os.path.join(d, 'fast', 'contacts.csv'))
+        cy = read_yade_contacts(os.path.join(d, 'yade'))
+        summ['match'] = {'reference_vs_yade': match(cr, cy), 'fast_vs_yade': match(cf, cy),
+                         'fast_vs_reference': match(cf, cr)}
+    with open(os.path.join(d, 'crosscheck.json'), 'w') as fh:
+        json.dump(summ, fh, indent=1, default=str)
+    return summ
+
+
+def dense_md(s):
+    ref, fast = s['reference'], s['fast']
+    L = ['dedstream on this case: reference %.1f s (%d steps, %.4g grain-steps, %d contacts), fast %.2f s '
+         '(best of %s; %d contacts).' % (ref['wall_seconds'], ref['steps'], ref['grain_steps'], ref['contacts'],
+                                         fast['wall_seconds'], ', '.join('%.2f' % w for w in s['fast_walls']),
+                                         fast['contacts']), '',
+         'YADE per step on the stream\'s state at four instants (stream_sample.py, %d steps each):' %
+         s['samples'][0]['steps'], '',
+         '| t [ms] | grains in flight | dropped (overlap in the free-flight state) | O.run() s/step '
+         '| O.run() s/grain-step | stream.py-style loop s/step | loop s/grain-step |',
+         '|---|---|---|---|---|---|---|']
+    for x in s['samples']:
+        L.append('| %.3f | %d | %d | %.3g | %.3g | %.3g | %.3g |' % (
+            x['time_s'] * 1e3, x['grains'], x['dropped_overlap'], x['engine_s_per_step'],
+            x['engine_s_per_grain_step'], x.get('oracle_s_per_step', float('nan')),
+            x.get('oracle_s_per_grain_step', float('nan'))))
+    L += ['', 'Whole-run YADE time extrapolated with t_step = c0 + c1 N fitted to the samples, summed over the '
+          'reference run (c0 x steps + c1 x grain-steps):', '',
+          '| YADE way | c0 [s/step] | c1 [s/grain-step] | extrapolated full run [s] | / dedstream reference '
+          '| / dedstream fast |', '|---|---|---|---|---|---|']
+    for k, lab in (('engine', 'plain O.run()'), ('oracle', 'stream.py loop')):
+        m = s['%s_model' % k]
+        L.append('| %s | %.3g | %.3g | %.4g | %.1f | %.0f |' % (lab, m['c0_s_per_step'], m['c1_s_per_grain_step'],
+                                                               m['full_run_s'], m['full_run_s'] / ref['wall_seconds'],
+                                                               m['full_run_s'] / fast['wall_seconds']))
+    if 'yade_full' in s:
+        y = s['yade_full']
+        eng = sum(y.get('engine_seconds', {}).values()) if y.get('engine_seconds') else float('nan')
+        L += ['', 'Full YADE replay of the same inflow (stream.py --timing, results/crosscheck/dense/yade/): '
+              '%.4g s wall (%.3g s/grain-step), %.4g s in YADE\'s engines; %d steps, %d contacts, collided fraction '
+              '%.4f / %.4f at 13 / 20 mm, mean rebound %.3f deg. Ratios: stream.py / fast = %.0f, engines / fast = '
+              '%.0f, stream.py / reference = %.1f.' % (
+                  y['wall_seconds'], y['wall_seconds_per_grain_step'], eng, y['steps'], y['contacts'],
+                  y['collided_fraction']['13'], y['collided_fraction']['20'], y['mean_rebound_deg'],
+                  y['wall_seconds'] / fast['wall_seconds'], eng / fast['wall_seconds'],
+                  y['wall_seconds'] / ref['wall_seconds']), '',
+              '| engine | contacts | collided 13 mm | collided 20 mm | mean rebound [deg] |', '|---|---|---|---|---|']
+        for lab, x in (('YADE', y), ('reference', ref), ('fast', fast)):
+            L.append('| %s | %d | %.4f | %.4f | %.3f |' % (lab, x['contacts'], x['collided_fraction']['13'],
+                                                           x['collided_fraction']['20'], x['mean_rebound_deg']))
+        if 'match' in s:
+            m = s['match']
+            L += ['', 'Identical leading contacts: reference vs YADE %d, fast vs YADE %d, fast vs reference %d; '
+                  'contacts found in the other run (same pair, onset within %g s): reference in YADE %d of %d, fast '
+                  'in YADE %d of %d.' % (m['reference_vs_yade']['prefix'], m['fast_vs_yade']['prefix'],
+                                         m['fast_vs_reference']['prefix'], MATCH_DT,
+                                         m['reference_vs_yade']['anywhere'], ref['contacts'],
+                                         m['fast_vs_yade']['anywhere'], fast['contacts'])]
+    return '\n'.join(L) + '\n'
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument('--dedstream', default=os.path.join(ROOT, 'build', 'dedstream'))
+    p.add_argument('--yade', default='yade')
+    p.add_argument('--skip-impacts', action='store_true')
+    p.add_argument('--skip-streams', action='store_true')
+    p.add_argument('--skip-speed', action='store_true')
+    p.add_argument('--dense-full', action='store_true', help='also replay the 10 000-grain case fully in YADE')
+    p.add_argument('--repeat', type=int, default=3, help='fast-engine repetitions (best wall time kept)')
+    p.add_argument('--sample-steps', type=int, default=2000)
+    p.add_argument('--md', default=os.path.join(HERE, 'results', 'crosscheck', 'tables.md'))
+    a = p.parse_args()
+    os.makedirs(OUT, exist_ok=True)
+    parts = []
+    if not a.skip_impacts:
+        import crosscheck_impacts
+        rows, md = crosscheck_impacts.run(a.dedstream, a.yade)
+        with open(os.path.join(OUT, 'impacts.json'), 'w') as fh:
+            json.dump(rows, fh, indent=1)
+        parts.append(('impacts', md))
+        sys.stderr.write('impacts done\n')
+    if not a.skip_streams:
+        rows = []
+        for name, r_um, sets in STREAMS:
+            rows.append(stream_case(a, name, r_um, sets))
+            sys.stderr.write('stream %s done\n' % name)
+        parts.append(('streams', streams_md(rows)))
+        parts.append(('speed_streams', speed_stream_md(rows)))
+    if not a.skip_speed:
+        parts.append(('dense', dense_md(dense_part(a))))
+        sys.stderr.write('dense done\n')
+    with open(a.md, 'w') as fh:
+        for k, md in parts:
+            fh.write('<!-- %s -->\n%s\n' % (k, md))
+    sys.stdout.write(open(a.md).read())
+
+
+if __name__ == '__main__':
+    main()
