@@ -532,7 +532,8 @@ def run_summary(points):
         g = thousands(grains[0]) if len(grains) == 1 else f"{thousands(grains[0])}–{thousands(grains[-1])}"
         parts.append(f"G = {g} grains per run")
     if seeds:
-        parts.append(f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {seeds[0]}…{seeds[-1]} ({len(seeds)})")
+        # A sweep derives one seed per point from its base seed: say so, not list them.
+        parts.append(f"seed {seeds[0]}" if len(seeds) == 1 else f"one derived seed per point ({len(seeds)} points)")
     return ", ".join(parts) if parts else "grains and seed not recorded"
 
 
@@ -591,7 +592,7 @@ def make_fraction_figure(campaign, fig, outdir, meta, reference=None):
     n_handles = len(radii) + len(standoffs) + (1 if any(marks_all.values()) else 0)
     ncol = min(n_handles, 5 if n_handles > 6 else 6)
     legend_rows = int(math.ceil(n_handles / ncol))
-    note_text = wrap_note(txt, int(110 * width / 7.0))
+    note_text = wrap_note(txt, int(96 * width / 7.0))
     foot_h = 0.3 + 0.19 * legend_rows + 0.155 * (note_text.count("\n") + 1)
     fig_h = nrows * panel_h + foot_h
     figure = plt.figure(figsize=(width, fig_h))
@@ -1250,6 +1251,164 @@ def observations(vals, rebs):
     return lines
 
 
+def read_rows(path):
+    """A results.csv as a list of dicts of strings (None when the file is absent)."""
+    if not os.path.isfile(path):
+        return None
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def _f(row, key):
+    v = row.get(key, "")
+    return float(v) if v not in ("", None) else float("nan")
+
+
+def sensitivity_summary(outdir):
+    """Effect of the protocol choices the paper leaves open, from DIR/sensitivity/results.csv:
+    {(choice, standoff): (mean change, its standard error, n)} and the table rows."""
+    rows = read_rows(os.path.join(outdir, "sensitivity", "results.csv"))
+    if not rows:
+        return None
+    by = {}
+    for r in rows:
+        key = (r["process.carrier_gas_l_min"], r["powder.radius_um"], r["process.deposition_rate_g_min"])
+        by.setdefault(key, {})[(r["process.insertion"], float(r["run.timestep_factor"]))] = r
+    effects, table = {}, []
+    for so in ("13", "20"):
+        for name, a, b in (("poisson - regular (f = 1)", ("regular", 1.0), ("poisson", 1.0)),
+                           ("f = 0.25 - f = 1 (regular)", ("regular", 1.0), ("regular", 0.25))):
+            d, e2 = [], []
+            for key, v in by.items():
+                if a in v and b in v:
+                    d.append(_f(v[b], f"fraction_{so}mm") - _f(v[a], f"fraction_{so}mm"))
+                    e2.append(_f(v[b], f"stderr_{so}mm") ** 2 + _f(v[a], f"stderr_{so}mm") ** 2)
+            if d:
+                n = len(d)
+                effects[(name, so)] = (sum(d) / n, math.sqrt(sum(e2)) / n, n)
+    for key in sorted(by, key=lambda k: (float(k[0]), float(k[1]), float(k[2]))):
+        v = by[key]
+        for so in ("13", "20"):
+            cells = []
+            for choice in (("regular", 1.0), ("poisson", 1.0), ("regular", 0.25), ("poisson", 0.25)):
+                cells.append(f"{_f(v[choice], f'fraction_{so}mm'):.3f}" if choice in v else "—")
+            table.append([key[0], key[1], key[2], so] + cells)
+    return effects, table
+
+
+def convergence_rows(outdir):
+    """Mean rebound angle and collided fraction against f, from DIR/fig8_convergence/results.csv."""
+    rows = read_rows(os.path.join(outdir, "fig8_convergence", "results.csv"))
+    if not rows:
+        return None
+    out = {}
+    for r in rows:
+        out.setdefault(r["process.dispersion"], []).append(
+            (float(r["run.timestep_factor"]), _f(r, "mean_rebound_deg"), _f(r, "fraction_13mm"),
+             _f(r, "fraction_20mm"), int(float(r["contacts"]))))
+    for d in out:
+        out[d].sort(reverse=True)
+    return out
+
+
+def make_convergence_figure(conv, outdir):
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(7.0, 2.6))
+    for d, colour in zip(("none", "medium", "strong"), ("C0", "C1", "C2")):
+        if d not in conv:
+            continue
+        f = [x[0] for x in conv[d]]
+        ax[0].plot(f, [x[1] for x in conv[d]], "o-", color=colour, label=f"{d} dispersion")
+        ax[1].plot(f, [x[3] for x in conv[d]], "o-", color=colour, label=f"{d}, 20 mm")
+        ax[1].plot(f, [x[2] for x in conv[d]], "o:", color=colour, label=f"{d}, 13 mm")
+    for a in ax:
+        a.set_xscale("log")
+        a.set_xlabel("time-step factor f (Δt = f r √(ρ/E))")
+        a.grid(alpha=0.3)
+    ax[0].set_ylabel("mean rebound angle [deg]")
+    ax[1].set_ylabel("collided fraction [–]")
+    ax[0].legend(fontsize=7)
+    ax[1].legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    save(fig, outdir, "fig8_convergence")
+    with open(os.path.join(outdir, "fig8_convergence.csv"), "w", encoding="utf-8") as out:
+        out.write("dispersion,timestep_factor,mean_rebound_deg,fraction_13mm,fraction_20mm,contacts\n")
+        for d, xs in conv.items():
+            for x in xs:
+                out.write(f"{d},{x[0]:g},{x[1]:.6g},{x[2]:.6g},{x[3]:.6g},{x[4]}\n")
+
+
+def _same_point(a, b):
+    return (a["radius"], a["rate"], a["standoff"]) == (b["radius"], b["rate"], b["standoff"])
+
+
+def explanation(vals, rebs, sens, conv, ref):
+    """The discussion of where and why dedstream differs from the paper, computed from the data."""
+    L = []
+    fv = [e for e in vals if e["status"] in ("pass", "fail") and not e["ref"]["le"]]
+    if fv:
+        z = [combined_z(e) for e in fv if math.isfinite(combined_z(e))]
+        big = sum(abs(x) > 3 for x in z)
+        L.append(f"Statistics: of {len(fv)} stated fractions, {big} differ by more than three combined "
+                 "standard errors (|z| > 3). Runs of 10 000 grains carry errors of 0.002–0.007, so most "
+                 "of those differences are not noise but protocol or reading: the paper quotes two digits "
+                 "read off its own figures, so ±0.005 is the floor of agreement.")
+        L.append("")
+    L.append("Contact law and integration are not the cause: `dedstream collide` reproduces YADE 2023.02a "
+             "(the paper's solver) impact by impact to round-off (validation/yade/CROSSCHECK.md, "
+             "tests/engines/yade_reference_test.cpp), and the fast engine resolves every contact on the "
+             "reference step grid.")
+    if sens:
+        parts = [f"{name}, within {so} mm: {m:+.3f} ± {e:.3f} (mean over {n} stated points)"
+                 for (name, so), (m, e, n) in sorted(sens[0].items())]
+        L.append("")
+        L.append("Insertion timing (the paper does not state it) and the time step: " + "; ".join(parts) +
+                 ". With `regular` timing grains leave each outlet evenly spaced, so sparse streams of coarse "
+                 "grains almost never meet (the paper's zero rows); `poisson` timing clusters grains and adds "
+                 "collisions where they are sparse. The step factor changes single rebounds (a contact "
+                 "lasts ~4.5 steps at f = 1) far more than the number of grains that touch.")
+    if conv:
+        parts = []
+        for d in ("none", "medium", "strong"):
+            if d in conv and len(conv[d]) > 1:
+                hi, lo = conv[d][0], conv[d][-1]
+                parts.append(f"{d}: {hi[1]:.2f}° at f = {hi[0]:g}, {lo[1]:.2f}° at f = {lo[0]:g}")
+        L.append("")
+        L.append("Mean rebound angle against f (the paper ran f = 1): " + "; ".join(parts) + ".")
+    rv = [e for e in rebs if e["status"] in ("pass", "fail")]
+    if rv:
+        diffs = ", ".join(f"{e['ref']['dispersion']} {e['diff']:+.2f}°" for e in rv)
+        L.append("")
+        L.append(f"dedstream's mean rebound angles minus the paper's: {diffs}. The paper does not say "
+                 "whether its angles include contacts cut short by a grain leaving the domain, nor at which "
+                 "steps the velocities before and after were taken; either shifts a mean by tenths of a "
+                 "degree.")
+    fails = [e for e in vals if e["status"] == "fail"]
+    refs = ref["values"] if ref else []
+    for e in fails:
+        r = e["ref"]
+        L.append("")
+        line = (f"Outside tolerance: {r['figure']}, r_p = {fmt_g(r['radius'])} µm, ṁ = {fmt_g(r['rate'])} g/min, "
+                f"within {fmt_g(r['standoff'])} mm: paper {r['value_text']}, dedstream {e['value']:.3f}.")
+        twins = [o["figure"] for o in refs if o is not r and not o["le"] and _same_point(o, r)
+                 and o["value_text"] == r["value_text"] and o["figure"][:4] != r["figure"][:4]]
+        if twins:
+            line += (f" The paper's value is exactly the one it states for {', '.join(twins)} at the same "
+                     "radius, rate and stand-off, a different case: possibly a copying slip in its text.")
+        other = [o for o in vals if o is not e and o["status"] in ("pass", "fail") and o["ref"]["figure"] == r["figure"]
+                 and (o["ref"]["radius"], o["ref"]["rate"]) == (r["radius"], r["rate"])
+                 and o["ref"]["standoff"] != r["standoff"] and not o["ref"]["le"]]
+        for o in other:
+            pr = r["value"] / o["ref"]["value"] if o["ref"]["value"] else float("nan")
+            dr = e["value"] / o["value"] if o["value"] else float("nan")
+            line += (f" The ratio of the {fmt_g(r['standoff'])} mm to the {fmt_g(o['ref']['standoff'])} mm fraction "
+                     f"is {pr:.2f} in the paper and {dr:.2f} here: the streams cross at 13.0 mm and most contacts "
+                     "lie within a few mm of the crossing, so the 13 mm fraction is very sensitive to exactly "
+                     "where the crossing and the contacts lie (e.g. on which plane the paper spawned its grains).")
+        L.append(line)
+    return L
+
+
 def make_report(outdir, campaign, runs, ref, meta, refdir):
     vals = compare_values(campaign, ref) if ref else []
     rebs = compare_rebound(runs, ref) if ref else []
@@ -1349,6 +1508,34 @@ def make_report(outdir, campaign, runs, ref, meta, refdir):
     L.append("")
     L.append(f"{npass} of {len(counted)} values within tolerance")
     L.append("")
+    sens = sensitivity_summary(outdir)
+    if sens:
+        L.append("## Protocol choices the paper leaves open")
+        L.append("")
+        L.append("Collided fractions at the stated points under both insertion timings and two step "
+                 "factors (directory `sensitivity/`; seeds differ per point).")
+        L.append("")
+        L.append(md_table(["φ_g [L/min]", "r_p [µm]", "ṁ [g/min]", "stand-off [mm]", "regular, f = 1",
+                           "poisson, f = 1", "regular, f = 0.25", "poisson, f = 0.25"], sens[1]))
+        L.append("")
+    conv = convergence_rows(outdir)
+    if conv:
+        L.append("## Rebound angles against the time-step factor")
+        L.append("")
+        L.append("The Fig. 8 cases at one seed for f = 1 … 0.05 (directory `fig8_convergence/`, plot "
+                 "`fig8_convergence.png`).")
+        L.append("")
+        crow = []
+        for d in ("none", "medium", "strong"):
+            for x in conv.get(d, []):
+                crow.append([d, f"{x[0]:g}", f"{x[1]:.2f}", f"{x[2]:.3f}", f"{x[3]:.3f}", str(x[4])])
+        L.append(md_table(["dispersion", "f", "mean rebound [deg]", "fraction 13 mm", "fraction 20 mm",
+                           "contacts"], crow))
+        L.append("")
+        try:
+            make_convergence_figure(conv, outdir)
+        except Exception as e:  # a plot must not lose the report
+            note(f"fig8_convergence: {e}")
     L.append("## Where and why they differ")
     L.append("")
     L.append("### Automatic observations")
@@ -1357,12 +1544,7 @@ def make_report(outdir, campaign, runs, ref, meta, refdir):
     L.append("")
     L.append("### Explanation")
     L.append("")
-    L.append("<!-- BEGIN EXPLANATION: placeholder, to be replaced from the data by the C++ side -->")
-    L.append("**[Placeholder — not yet written.]** This paragraph is to be filled from the data by the "
-             "`dedstream reproduce` side: which differences are statistical (|z| ≲ 3), which follow "
-             "from choices the paper leaves open (insertion timing, time-step factor, engine), and "
-             "which remain unexplained.")
-    L.append("<!-- END EXPLANATION -->")
+    L += explanation(vals, rebs, sens, conv, ref)
     L.append("")
     with open(os.path.join(outdir, "report.md"), "w", encoding="utf-8") as f:
         f.write("\n".join(L))

@@ -286,7 +286,8 @@ class WholeScript(unittest.TestCase):
             text = f.read()
         self.assertEqual(summary_line(text), [(53, 59)])
         self.assertIn("## Where and why they differ", text)
-        self.assertIn("BEGIN EXPLANATION", text)
+        self.assertIn("### Explanation", text)
+        self.assertNotIn("Placeholder", text)
         self.assertIn("insertion timing: regular", text)
         self.assertIn("0.0-test", text)
 

@@ -9,3 +9,8 @@ gtest_discover_tests(dedstream_tests DISCOVERY_TIMEOUT 60)
 # The command line, as a user meets it: exit codes and messages.
 add_test(NAME cli_interface
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:dedstream>)
+
+# The figure and report layer (Debian's python3 with numpy, scipy, matplotlib).
+add_test(NAME python_figures
+         COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/python -p "test_*.py")
+set_tests_properties(python_figures PROPERTIES ENVIRONMENT "MPLBACKEND=Agg")

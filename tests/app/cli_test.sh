@@ -62,5 +62,27 @@ check human 0 'collided fraction within +13 mm' -- "$bin" run --quiet --set powd
 check collide_json 0 '"deflection_deg"' -- "$bin" collide --json --impact-parameter 0.5
 check keys 0 'powder.radius_um' -- "$bin" keys
 
+# sweep: a tiny grid, then the same command again reuses every point.
+cat >"$tmp/s.toml" <<'TOML'
+[grid]
+"powder.radius_um" = [15, 45]
+"process.deposition_rate_g_min" = [20, 50]
+[set]
+"powder.grains" = 40
+TOML
+check sweep 0 '4 points \(4 run now, 0 reused\)' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep" --quiet
+check sweep_resume 0 '4 points \(0 run now, 4 reused\)' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep" --quiet
+[ "$(wc -l <"$tmp/sweep/results.csv")" = 5 ] && passes=$((passes+1)) || { echo "FAIL sweep rows"; fails=$((fails+1)); }
+check sweep_bad_key 2 'unknown key powder.size' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep2" --set powder.size=3
+check reproduce_bad_figures 2 'invalid value for --figures: 4,9' -- "$bin" reproduce --figures 4,9 --out "$tmp/r0"
+
+# reproduce on a tiny campaign: data, figures and the report's closing line.
+check reproduce 0 'report.md' -- env MPLBACKEND=Agg "$bin" reproduce --grains 30 --figures 4,8 --out "$tmp/repro" --quiet
+for f in fig4.png fig4.pdf fig4.csv fig8.png fig8.csv report.md fig4/results.csv fig7_8/medium/samples.csv meta.json; do
+    [ -s "$tmp/repro/$f" ] || { echo "FAIL reproduce: $f missing"; fails=$((fails+1)); }
+done
+grep -q -E '^[0-9]+ of [0-9]+ values within tolerance$' "$tmp/repro/report.md" && passes=$((passes+1)) ||
+    { echo "FAIL report closing line"; fails=$((fails+1)); }
+
 echo "cli: $passes passed, $fails failed"
 [ "$fails" = 0 ]

@@ -66,11 +66,13 @@ def run_dedstream(exe, sets, engine, out):
         return json.load(fh)
 
 
-def run_yade_stream(yade, inflow, radius_um, out, timing=True):
+def run_yade_stream(yade, inflow, radius_um, out, timing=True, zero_spin=False):
     cmd = [yade, '-n', '-x', os.path.join(HERE, 'stream.py'), '--inflow', inflow, '--out', out, '--quiet',
            '--margin-mm', repr(margin_mm(radius_um)), '--standoffs-mm', '13,20', '--timestep-factor', '1']
     if timing:
         cmd.append('--timing')
+    if zero_spin:
+        cmd.append('--zero-spin-after-contact')
     sh(cmd)
     with open(os.path.join(out, 'summary.json')) as fh:
         return json.load(fh)
@@ -109,6 +111,11 @@ def read_yade_contacts(dirname):
 
 def match(a, b):
     """Leading run of identical contacts, and contacts of a with a partner in b (same pair, onset within MATCH_DT)."""
+    pair_prefix = 0
+    for x, y in zip(a, b):
+        if x['pair'] != y['pair']:
+            break
+        pair_prefix += 1
     prefix = 0
     max_reb = max_pos = max_dt = 0.0
     for x, y in zip(a, b):
@@ -128,7 +135,7 @@ def match(a, b):
     if prefix < min(len(a), len(b)):
         x, y = a[prefix], b[prefix]
         first_diff = {'index': prefix, 'a': [x['pair'], x['t']], 'b': [y['pair'], y['t']]}
-    return {'prefix': prefix, 'anywhere': anywhere, 'max_onset_diff_s': max_dt, 'max_point_diff_m': max_pos,
+    return {'prefix': prefix, 'pair_prefix': pair_prefix, 'anywhere': anywhere, 'max_onset_diff_s': max_dt, 'max_point_diff_m': max_pos,
             'max_rebound_diff_deg': max_reb, 'first_difference': first_diff}
 
 
@@ -149,14 +156,19 @@ def stream_case(a, name, radius_um, sets):
     t0 = time.time()
     yad = run_yade_stream(a.yade, os.path.join(d, 'reference', 'inflow.csv'), radius_um, os.path.join(d, 'yade'))
     yade_process_wall = time.time() - t0
+    # diagnostic: YADE with the spin dropped whenever a grain's last contact ends, as the fast engine does
+    yzs = run_yade_stream(a.yade, os.path.join(d, 'reference', 'inflow.csv'), radius_um,
+                          os.path.join(d, 'yade_zero_spin'), timing=False, zero_spin=True)
     cr = read_ded_contacts(os.path.join(d, 'reference', 'contacts.csv'))
     cf = read_ded_contacts(os.path.join(d, 'fast', 'contacts.csv'))
     cy = read_yade_contacts(os.path.join(d, 'yade'))
+    cz = read_yade_contacts(os.path.join(d, 'yade_zero_spin'))
     res = {'name': name, 'sets': sets, 'radius_um': radius_um, 'grains': ref['grains'], 'same_inflow': same_inflow,
-           'summary': {'reference': ref, 'fast': fast, 'yade': yad}, 'yade_process_wall_s': yade_process_wall,
+           'summary': {'reference': ref, 'fast': fast, 'yade': yad, 'yade_zero_spin': yzs}, 'yade_process_wall_s': yade_process_wall,
            'match': {'reference_vs_yade': match(cr, cy), 'fast_vs_yade': match(cf, cy),
-                     'fast_vs_reference': match(cf, cr)},
-           'contacts': {'reference': len(cr), 'fast': len(cf), 'yade': len(cy)}}
+                     'fast_vs_reference': match(cf, cr), 'fast_vs_yade_zero_spin': match(cf, cz)},
+           'contacts': {'reference': len(cr), 'fast': len(cf), 'yade': len(cy), 'yade_zero_spin': len(cz)},
+           'yade_zero_spin_summary': yzs}
     # YADE's onset step is the first step after dedstream's interpolated onset instant
     dt = yad['dt']
     pre = res['match']['reference_vs_yade']['prefix']
@@ -178,29 +190,32 @@ def streams_md(rows):
     L = ['| case | G | engine | contacts | collided 13 mm | collided 20 mm | mean rebound [deg] | wall [s] |',
          '|---|---|---|---|---|---|---|---|']
     for r in rows:
-        for e in ('yade', 'reference', 'fast'):
+        for e in ('yade', 'reference', 'fast', 'yade_zero_spin'):
             s = r['summary'][e]
             L.append('| %s | %d | %s | %d | %s | %s | %.3f | %.3g |' % (
                 r['name'], r['grains'], {'yade': 'YADE stream.py', 'reference': 'dedstream reference',
-                                         'fast': 'dedstream fast'}[e], s['contacts'], fmt_frac(s, '13'),
+                                         'fast': 'dedstream fast',
+                                         'yade_zero_spin': '(YADE, spin zeroed after each contact: diagnostic)'}[e],
+                s['contacts'], fmt_frac(s, '13'),
                 fmt_frac(s, '20'), s['mean_rebound_deg'] if s['mean_rebound_deg'] is not None else float('nan'),
                 s['wall_seconds']))
     L += ['', 'Contact by contact (sorted by onset time; "same" = same pair and onset within %g s; dedstream\'s '
           'onset is the interpolated touch instant, YADE\'s is computed the same way from its state at the onset '
           'step, see stream.py):' % MATCH_DT, '',
-          '| case | comparison | contacts (a / b) | identical leading contacts | contacts of a found in b '
-          '| max onset diff in the leading run [s] | max point diff [m] | max rebound diff [deg] | first difference |',
-          '|---|---|---|---|---|---|---|---|---|']
+          '| case | comparison | contacts (a / b) | identical leading contacts | leading contacts with the same pairs '
+          '| contacts of a found in b | max onset diff in the identical run [s] | max point diff [m] '
+          '| max rebound diff [deg] | first difference |',
+          '|---|---|---|---|---|---|---|---|---|---|']
     names = {'reference_vs_yade': ('reference', 'yade'), 'fast_vs_yade': ('fast', 'yade'),
-             'fast_vs_reference': ('fast', 'reference')}
+             'fast_vs_reference': ('fast', 'reference'), 'fast_vs_yade_zero_spin': ('fast', 'yade_zero_spin')}
     for r in rows:
         for k, (ea, eb) in names.items():
             m = r['match'][k]
             fd = m['first_difference']
             fds = '-' if fd is None else '#%d: %s t=%.12g vs %s t=%.12g' % (fd['index'], tuple(fd['a'][0]), fd['a'][1],
                                                                            tuple(fd['b'][0]), fd['b'][1])
-            L.append('| %s | %s vs %s | %d / %d | %d | %d | %.2g | %.2g | %.2g | %s |' % (
-                r['name'], ea, eb, r['contacts'][ea], r['contacts'][eb], m['prefix'], m['anywhere'],
+            L.append('| %s | %s vs %s | %d / %d | %d | %d | %d | %.2g | %.2g | %.2g | %s |' % (
+                r['name'], ea, eb, r['contacts'][ea], r['contacts'][eb], m['prefix'], m['pair_prefix'], m['anywhere'],
                 m['max_onset_diff_s'], m['max_point_diff_m'], m['max_rebound_diff_deg'], fds))
     L += ['', 'Statistical agreement of the collided fraction (SPEC section 9: |difference| < 3 combined standard '
           'errors + 0.01; z = difference / combined standard error):', '',
@@ -233,6 +248,46 @@ def speed_stream_md(rows):
             y['wall_seconds'] / ref['wall_seconds'], y['wall_seconds'] / fast['wall_seconds'],
             eng / fast['wall_seconds']))
     return '\n'.join(L) + '\n'
+
+
+SPIN_CASES = [(r1, r2, 3.0, B, f, 0.5, w1, w2)
+              for r1, r2 in ((15.0, 15.0), (15.0, 45.0))
+              for B in (0.0, 0.3, 0.6, 0.9)
+              for f in (1.0, 0.05)
+              for w1, w2 in (('1e5,2e5,-3e4', '-4e4,1e5,2e5'), ('0,0,3e5', '2e5,0,0'))]
+
+
+def spin_part(a):
+    """3D impacts with initial spins: spin_impact_check.cpp (dedstream's contact law) against impact.py."""
+    import tempfile
+    tmp = tempfile.mkdtemp(prefix='xcheck_spin_')
+    exe = os.path.join(tmp, 'spin_impact')
+    sh(['g++', '-O2', '-std=c++20', '-I', os.path.join(ROOT, 'src'), os.path.join(HERE, 'spin_impact_check.cpp'),
+        os.path.join(ROOT, 'build', 'src', 'libdedstream.a'), '-o', exe])
+    cases = [dict(radius_um=r1, radius2_um=r2, relative_speed=V, impact_parameter=B, timestep_factor=f,
+                  onset_phase=P, spin1=w1, spin2=w2) for r1, r2, V, B, f, P, w1, w2 in SPIN_CASES]
+    import crosscheck_impacts as ci
+    ys = ci.run_yade(a.yade, cases)
+    rows = []
+    for c, y in zip(cases, ys):
+        args = [repr(c[k]) for k in ('radius_um', 'radius2_um', 'relative_speed', 'impact_parameter',
+                                     'timestep_factor', 'onset_phase')]
+        args += c['spin1'].split(',') + c['spin2'].split(',')
+        d = json.loads(sh([exe] + args).stdout)
+        rows.append({'case': c, 'steps': (d['contact_steps'], y['contact_steps']),
+                     'v_rel': max(ci.vrel(d['post_velocity'][i], y['post_velocity'][i]) for i in range(2)),
+                     'w_rel': max(ci.vrel(d['post_spin'][i], y['post_spin'][i]) for i in range(2))})
+    with open(os.path.join(OUT, 'spin_impacts.json'), 'w') as fh:
+        json.dump(rows, fh, indent=1)
+    return rows
+
+
+def spin_md(rows):
+    return ('%d impacts (15/15 and 15/45 um, V = 3 m/s, B in {0, 0.3, 0.6, 0.9}, f in {1, 0.05}, two sets of '
+            'initial spins with components along the contact normal): contact-step mismatches %d, max relative '
+            'difference of post velocities %.2g, of post spins %.2g.\n' % (
+                len(rows), sum(1 for r in rows if r['steps'][0] != r['steps'][1]), max(r['v_rel'] for r in rows),
+                max(r['w_rel'] for r in rows)))
 
 
 def dense_part(a):
@@ -357,6 +412,7 @@ def main():
         with open(os.path.join(OUT, 'impacts.json'), 'w') as fh:
             json.dump(rows, fh, indent=1)
         parts.append(('impacts', md))
+        parts.append(('spin_impacts', spin_md(spin_part(a))))
         sys.stderr.write('impacts done\n')
     if not a.skip_streams:
         rows = []

@@ -77,6 +77,9 @@ def parse(argv):
     p.add_argument('--max-steps', type=int, default=0, help='stop after this many steps (0: no cap)')
     p.add_argument('--chunk', type=int, default=200000, help='steps per O.run() chunk (progress report)')
     p.add_argument('--timing', action='store_true', help='enable YADE engine timing and report it')
+    p.add_argument('--zero-spin-after-contact', action='store_true',
+                   help='diagnostic, NOT the model: set a grain\'s angular velocity to 0 when its last open contact '
+                        'ends (what dedstream\'s fast engine does when it hands the grain back to free flight)')
     p.add_argument('--quiet', action='store_true')
     return p.parse_args([x for x in argv if x != '--'])
 
@@ -141,6 +144,7 @@ def main():
     mat = FrictMat(young=E, poisson=nu, density=rho, frictionAngle=math.atan(mu))
     O.materials.append(mat)
 
+    zero_spin = a.zero_spin_after_contact
     grain_of = {}  # YADE body id -> inflow grain number
     born = {}  # YADE body id -> insertion step
     active = {}  # (id1,id2) -> contact record (open contacts)
@@ -223,6 +227,10 @@ def main():
                 rec['rebound1_deg'] = ang_deg(rec['v1_before'], va)
                 rec['rebound2_deg'] = ang_deg(rec['v2_before'], vb)
                 rec['ended_by'] = 'separation'
+                if zero_spin:
+                    for bid in key:
+                        if not any(bid in kk for kk in active):
+                            O.bodies[bid].state.angVel = Vector3(0, 0, 0)
             else:
                 rec['ended_by'] = 'removal'
 
@@ -335,6 +343,7 @@ def main():
         'collider_runs': collider.numAction,
         'verlet_dist_m': collider.verletDist,
         'gravity': g,
+        'zero_spin_after_contact': zero_spin,
         'yade_version': yade.config.version,
     }
     if a.timing:

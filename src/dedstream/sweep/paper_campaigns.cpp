@@ -49,6 +49,33 @@ std::vector<Campaign> paper_sweeps(const toml::table& base, const std::vector<in
                        {"process.deposition_rate_g_min", rates()}};
         out.push_back(std::move(c));
     }
+    if (wanted(figures, 4)) {
+        // What the paper leaves open: insertion timing and the step. The
+        // points its text states values for, under each choice.
+        Campaign c{"sensitivity", "Protocol choices the paper leaves open (insertion timing, f)", {base, {}}};
+        set(c.spec.base, "process.dispersion", toml::value<std::string>("medium"));
+        set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
+        c.spec.axes = {{"process.insertion", toml::array{"regular", "poisson"}},
+                       {"run.timestep_factor", toml::array{1.0, 0.25}},
+                       {"process.carrier_gas_l_min", toml::array{2, 4, 6, 8}},
+                       {"powder.radius_um", toml::array{15, 75}},
+                       {"process.deposition_rate_g_min", toml::array{10, 50}}};
+        out.push_back(std::move(c));
+    }
+    if (wanted(figures, 8)) {
+        // SPEC §6: rebound angles depend on f (a contact lasts ~4.5 steps at
+        // f = 1). The same seed for every f, so only the step differs.
+        Campaign c{"fig8_convergence", "Fig. 8 rebound angles against the time-step factor f", {base, {}}};
+        set(c.spec.base, "process.carrier_gas_l_min", toml::value<std::int64_t>(4));
+        set(c.spec.base, "process.deposition_rate_g_min", toml::value<std::int64_t>(50));
+        set(c.spec.base, "powder.radius_um", toml::value<std::int64_t>(15));
+        set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
+        const auto seed = static_cast<std::int64_t>(io::build_case(c.spec.base).run.seed);
+        c.spec.axes = {{"process.dispersion", toml::array{"none", "medium", "strong"}},
+                       {"run.timestep_factor", toml::array{1.0, 0.5, 0.25, 0.1, 0.05}},
+                       {"run.seed", toml::array{seed}}};
+        out.push_back(std::move(c));
+    }
     return out;
 }
 

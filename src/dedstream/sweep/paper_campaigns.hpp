@@ -19,6 +19,9 @@ struct Campaign {
 // Fig. 4: 4 fluxes x 7 radii x 9 rates, medium dispersion, size-independent.
 // Fig. 5: 4 L/min, medium, both speed models x radii x rates.
 // Fig. 6: 4 L/min, size-independent, three dispersions x radii x rates.
+// With Fig. 4 also "sensitivity": the stated points under both insertion
+// timings and two step factors; with Fig. 8 "fig8_convergence": the Fig. 8
+// cases for f = 1 ... 0.05 at one seed.
 // `base` is the case every point starts from (grains, seed, insertion, ...).
 std::vector<Campaign> paper_sweeps(const toml::table& base, const std::vector<int>& figures);
 

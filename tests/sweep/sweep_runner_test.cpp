@@ -1,0 +1,124 @@
+#include "dedstream/sweep/sweep_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace dedstream;
+using namespace dedstream::sweep;
+
+namespace {
+const char* spec_text = R"(
+[grid]
+"process.carrier_gas_l_min" = [2, 8]
+"powder.radius_um" = [15, 45]
+"process.deposition_rate_g_min" = [20, 50]
+[set]
+"powder.grains" = 60
+)";
+
+std::vector<SweepPoint> points() {
+    return expand(parse_sweep_text(spec_text, "sweep.toml", ".", {}));
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+    const auto d = std::filesystem::temp_directory_path() / ("dedstream_sweep_" + name);
+    std::filesystem::remove_all(d);
+    return d;
+}
+
+std::string read(const std::filesystem::path& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+}  // namespace
+
+TEST(SweepRunner, WritesOneRowPerPointWithTheDocumentedColumns) {
+    const auto dir = fresh_dir("schema");
+    const auto ps = points();
+    const SweepOutcome r = run_sweep(ps, dir, {});
+    EXPECT_EQ(r.computed, 8);
+    EXPECT_FALSE(r.interrupted);
+    std::istringstream csv(read(dir / "results.csv"));
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header,
+              "process.carrier_gas_l_min,powder.radius_um,process.deposition_rate_g_min,grains,seed,contacts,"
+              "mean_rebound_deg,fraction_13mm,fraction_20mm,stderr_13mm,stderr_20mm");
+    std::string row;
+    int rows = 0;
+    while (std::getline(csv, row)) {
+        ++rows;
+        if (rows == 1) EXPECT_EQ(row.substr(0, 9), "2,15,20,6");  // grid values, then grains = 60
+    }
+    EXPECT_EQ(rows, 8);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SweepRunner, ResumesAfterAnInterruptionToTheSameTable) {
+    const auto ps = points();
+    const auto whole = fresh_dir("whole");
+    run_sweep(ps, whole, {});
+
+    const auto cut = fresh_dir("cut");
+    std::atomic<bool> stop{false};
+    std::atomic<int> done{0};
+    SweepOptions o;
+    o.threads = 1;
+    o.stop = &stop;
+    o.after_point = [&](const SweepPoint&) {
+        if (++done == 3) stop = true;  // "Ctrl-C" after three points
+    };
+    const SweepOutcome first = run_sweep(ps, cut, o);
+    EXPECT_TRUE(first.interrupted);
+    EXPECT_EQ(first.computed, 3);
+    EXPECT_FALSE(std::filesystem::exists(cut / "results.csv")) << "an unfinished sweep must not look finished";
+
+    // A stray partial file (a crash mid-write) must not count as a result.
+    std::ofstream(cut / "points" / "garbage.json.partial") << "{";
+    const SweepOutcome second = run_sweep(ps, cut, {});
+    EXPECT_EQ(second.reused, 3);
+    EXPECT_EQ(second.computed, 5);
+    EXPECT_EQ(read(cut / "results.csv"), read(whole / "results.csv"));
+    std::filesystem::remove_all(whole);
+    std::filesystem::remove_all(cut);
+}
+
+TEST(SweepRunner, AChangedCaseIsRunAgainNotReused) {
+    const auto dir = fresh_dir("changed");
+    run_sweep(points(), dir, {});
+    auto other = expand(parse_sweep_text(spec_text, "sweep.toml", ".", {"powder.friction_coefficient=0.5"}));
+    const SweepOutcome r = run_sweep(other, dir, {});
+    EXPECT_EQ(r.reused, 0);
+    EXPECT_EQ(r.computed, 8);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SweepRunner, ACorruptPointFileIsRunAgain) {
+    const auto dir = fresh_dir("corrupt");
+    const auto ps = points();
+    run_sweep(ps, dir, {});
+    std::ofstream(dir / "points" / (ps[2].id + ".json")) << "{\"case_toml\": 3";
+    const SweepOutcome r = run_sweep(ps, dir, {});
+    EXPECT_EQ(r.reused, 7);
+    EXPECT_EQ(r.computed, 1);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(SweepRunner, ResultsDoNotDependOnTheThreadCount) {
+    const auto ps = points();
+    const auto one = fresh_dir("one"), two = fresh_dir("two");
+    SweepOptions a, b;
+    a.threads = 1;
+    b.threads = 2;
+    run_sweep(ps, one, a);
+    run_sweep(ps, two, b);
+    EXPECT_EQ(read(one / "results.csv"), read(two / "results.csv"));
+    std::filesystem::remove_all(one);
+    std::filesystem::remove_all(two);
+}
