@@ -258,13 +258,21 @@ void FastRun::on_cross(const Event& e) {
     predict_crossing(e.a, e.time);
 }
 
-// Predicts when two free grains first overlap on the step grid.
+// Predicts when two free grains first overlap on the step grid. Most
+// candidates recede or miss; those are rejected with a few multiplications.
 void FastRun::predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
     const FreeFlight& fi = flight_[static_cast<std::size_t>(i)];
     const FreeFlight& fj = flight_[static_cast<std::size_t>(j)];
     const double reach = radius_[static_cast<std::size_t>(i)] + radius_[static_cast<std::size_t>(j)];
-    const Vec3 d = fj.frame_position(t_now) - fi.frame_position(t_now);
-    const double s = earliest_touch(d, fj.U - fi.U, reach);
+    const Vec3 w = fj.U - fi.U;
+    const Vec3 d = (fj.P - fi.P) + w * t_now;
+    const double b = dot(d, w);
+    const double c = norm2(d) - reach * reach;
+    if (c > 0.0) {                         // apart now:
+        if (b >= 0.0) return;              // receding
+        if (b * b < norm2(w) * c) return;  // passing by
+    }
+    const double s = earliest_touch(d, w, reach);
     if (s < 0.0) return;
     // Overlap is seen at the first step after the touch (at once if they overlap now).
     const std::int64_t k = s == 0.0 ? first_step : std::max(first_step, first_step_after(t_now + s, dt_));

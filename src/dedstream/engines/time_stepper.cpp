@@ -91,7 +91,9 @@ void TimeStepper::step() {
     end_stale_contacts();
     kick_and_drift();
     ++step_;
-    if (2.0 * displacement_bound_m_ > skin_m_) rebuild_neighbours();
+    // Rebuild when grains may have crossed half the skin, or when most slots
+    // are dead (a stepper that grains pass through, as in the fast engine).
+    if (2.0 * displacement_bound_m_ > skin_m_ || store_.size() > 2 * alive_count_ + 64) rebuild_neighbours();
 }
 
 void TimeStepper::skip_to_step(std::int64_t step) {
