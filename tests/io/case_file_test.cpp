@@ -115,6 +115,7 @@ TEST(CaseFile, RejectsInconsistentCombinations) {
                     {"powder.radius_um", "90", "size-dependent", "15 to 75"});
     expect_rejected({"domain.standoffs_mm=[13, 25]"}, {"domain.standoffs_mm", "25", "domain.depth_mm"});
     expect_rejected({"domain.half_width_mm=4"}, {"domain.half_width_mm", "4", "outlets"});
+    expect_rejected({"nozzle.outlets=64"}, {"nozzle.outlets", "64", "overlap"});
 }
 
 TEST(CaseFile, MalformedFileNamesItsLine) {

@@ -23,17 +23,6 @@ namespace {
 
 enum class GrainState : std::uint8_t { pending, free, stepped, gone };
 
-StepperConfig stepper_config(const model::Case& c) {
-    StepperConfig s;
-    s.timestep_s = time_step_s(c);
-    s.gravity_m_s2 = {0.0, 0.0, standard_gravity_m_s2};
-    s.youngs_modulus_pa = c.powder.youngs_modulus_pa;
-    s.poisson_ratio = c.powder.poisson_ratio;
-    s.friction_coefficient = c.powder.friction_coefficient;
-    s.density_kg_m3 = c.powder.density_kg_m3;
-    s.max_radius_m = c.powder.radius_m;
-    return s;
-}
 
 // A generous estimate of the grains in flight at once, to size the hash table.
 std::size_t expected_in_flight(const model::Case& c, double speed) {

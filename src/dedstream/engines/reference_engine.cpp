@@ -15,17 +15,6 @@ namespace dedstream::engines {
 
 namespace {
 
-StepperConfig stepper_config(const model::Case& c) {
-    StepperConfig s;
-    s.timestep_s = time_step_s(c);
-    s.gravity_m_s2 = {0.0, 0.0, standard_gravity_m_s2};
-    s.youngs_modulus_pa = c.powder.youngs_modulus_pa;
-    s.poisson_ratio = c.powder.poisson_ratio;
-    s.friction_coefficient = c.powder.friction_coefficient;
-    s.density_kg_m3 = c.powder.density_kg_m3;
-    s.max_radius_m = c.powder.radius_m;
-    return s;
-}
 
 // Places a grain that entered at time g.time_s into the stepper at its current
 // step: carried ballistically from the disc to t_k, with the half-step velocity

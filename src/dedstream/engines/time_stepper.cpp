@@ -6,11 +6,25 @@
 #include <optional>
 
 #include "dedstream/contact/touch_time.hpp"
+#include "dedstream/core/constants.hpp"
+#include "dedstream/engines/engine.hpp"
 
 namespace dedstream::engines {
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+}
+
+StepperConfig stepper_config(const model::Case& c) {
+    StepperConfig s;
+    s.timestep_s = time_step_s(c);
+    s.gravity_m_s2 = {0.0, 0.0, standard_gravity_m_s2};
+    s.youngs_modulus_pa = c.powder.youngs_modulus_pa;
+    s.poisson_ratio = c.powder.poisson_ratio;
+    s.friction_coefficient = c.powder.friction_coefficient;
+    s.density_kg_m3 = c.powder.density_kg_m3;
+    s.max_radius_m = c.powder.radius_m;
+    return s;
 }
 
 TimeStepper::TimeStepper(const StepperConfig& config, observe::Observer& observer)

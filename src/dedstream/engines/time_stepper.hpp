@@ -19,6 +19,7 @@
 #include "dedstream/contact/cundall_strack.hpp"
 #include "dedstream/core/grain_store.hpp"
 #include "dedstream/engines/neighbour_grid.hpp"
+#include "dedstream/model/case.hpp"
 #include "dedstream/observe/events.hpp"
 
 namespace dedstream::engines {
@@ -32,6 +33,9 @@ struct StepperConfig {
     double density_kg_m3 = 0.0;
     double max_radius_m = 0.0;  // sets the neighbour-list cell size and skin
 };
+
+// The stepper settings of a stream case: the case's material, dt and gravity.
+StepperConfig stepper_config(const model::Case& c);
 
 class TimeStepper {
 public:

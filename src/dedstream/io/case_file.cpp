@@ -321,6 +321,15 @@ void check_consistency(const model::Case& c, const toml::table& t) {
             throw CaseError(fmt::format("invalid value for domain.standoffs_mm: {} (allowed: each stand-off > 0 and "
                                         "<= domain.depth_mm = {})",
                                         value_of("domain.standoffs_mm"), short_number(c.domain.depth_m / units::mm)));
+    if (c.nozzle.outlets > 1) {
+        const double spacing = 2.0 * c.nozzle.radial_offset_m * std::sin(pi / c.nozzle.outlets);
+        if (spacing < c.nozzle.outlet_diameter_m)
+            throw CaseError(fmt::format(
+                "invalid value for nozzle.outlets: {} (allowed: few enough that the outlet discs do not overlap; "
+                "adjacent centres are {} mm apart for nozzle.radial_offset_mm = {}, the discs {} mm wide)",
+                c.nozzle.outlets, fmt::format("{:.3g}", spacing / units::mm), short_number(c.nozzle.radial_offset_m / units::mm),
+                short_number(c.nozzle.outlet_diameter_m / units::mm)));
+    }
     const double reach = c.nozzle.radial_offset_m + 0.5 * c.nozzle.outlet_diameter_m;
     if (reach > c.domain.half_width_m)
         throw CaseError(fmt::format(
