@@ -65,7 +65,7 @@ int run(const RunArgs& args) {
     ProgressBar bar(!args.quiet);
     RunOptions options;
     options.progress = &bar;
-    options.keep_contacts = true;
+    options.keep_contacts = !args.out_dir.empty();  // only contacts.csv needs every record
     RunResult r = run_case(c, options);
 
     if (!args.out_dir.empty()) io::write_run_directory(args.out_dir, r, args.write_inflow);

@@ -44,8 +44,8 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     r.mean_rebound_deg = rebounds.mean_deg();
     r.grain_speed_m_s = inflow::grain_speed_m_s(c);
     r.insertion_rate_per_s = inflow::insertion_rate_per_s(c.powder, c.process);
-    r.contact_log = log.records();
-    for (const auto& rec : r.contact_log) r.contacts_ended_by_exit += rec.ended_by_exit ? 1 : 0;
+    r.contacts_ended_by_exit = rebounds.ended_by_exit();
+    r.contact_log = log.take();
     return r;
 }
 

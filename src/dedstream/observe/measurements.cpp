@@ -33,6 +33,7 @@ double CollidedFraction::fraction(std::size_t s) const {
 }
 
 void ReboundAngles::on_contact_ended(const ContactRecord& c) {
+    if (c.ended_by_exit) ++ended_by_exit_;
     angles_deg_.push_back(c.rebound_i_deg());
     angles_deg_.push_back(c.rebound_j_deg());
 }

@@ -12,6 +12,7 @@ class ContactLog final : public Observer {
 public:
     void on_contact_ended(const ContactRecord& c) override { records_.push_back(c); }
     const std::vector<ContactRecord>& records() const { return records_; }
+    std::vector<ContactRecord> take() { return std::move(records_); }
 
 private:
     std::vector<ContactRecord> records_;
@@ -43,9 +44,11 @@ public:
     std::int64_t count() const { return static_cast<std::int64_t>(angles_deg_.size()); }
     double mean_deg() const;  // NaN when there is none
     const std::vector<double>& angles_deg() const { return angles_deg_; }
+    std::int64_t ended_by_exit() const { return ended_by_exit_; }
 
 private:
     std::vector<double> angles_deg_;
+    std::int64_t ended_by_exit_ = 0;
 };
 
 }  // namespace dedstream::observe
