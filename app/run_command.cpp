@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "dedstream/core/constants.hpp"
+#include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/io/results.hpp"
@@ -27,6 +28,7 @@ struct RunArgs {
     bool json = false;
     bool quiet = false;
     bool write_inflow = false;
+    std::string inflow_file;
 };
 
 void print_human_summary(const RunResult& r) {
@@ -64,6 +66,13 @@ int run(const RunArgs& args) {
 
     ProgressBar bar(!args.quiet);
     RunOptions options;
+    std::unique_ptr<inflow::ListedSupply> listed;
+    if (!args.inflow_file.empty()) {
+        // Replay a recorded inflow: the grains, their entry times and states come
+        // from the file; the case still gives material, domain and engine.
+        listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file));
+        options.supply = listed.get();
+    }
     options.progress = &bar;
     options.keep_contacts = !args.out_dir.empty();  // only contacts.csv needs every record
     RunResult r = run_case(c, options);
@@ -89,6 +98,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
     cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
     cmd->add_flag("--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--write-inflow", args->write_inflow, "Also write DIR/inflow.csv (every grain's entry)");
+    cmd->add_option("--inflow", args->inflow_file, "Replay the grains of an inflow.csv instead of the case's inflow")
+        ->type_name("FILE");
     cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 

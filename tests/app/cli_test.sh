@@ -57,6 +57,18 @@ head -1 "$tmp/run/contacts.csv" | grep -q '^grain_i,grain_j,onset_time_s,x_m,y_m
     { echo "FAIL contacts header"; fails=$((fails+1)); }
 [ "$(wc -l <"$tmp/run/inflow.csv")" = 61 ] && passes=$((passes+1)) || { echo "FAIL inflow rows"; fails=$((fails+1)); }
 check case_reads_back 0 'collided fraction' -- "$bin" run --quiet "$tmp/run/case.toml"
+# Replaying the recorded inflow gives the same run.
+"$bin" run --quiet --json --set powder.grains=60 >"$tmp/a.json" 2>/dev/null
+"$bin" run --quiet --json --inflow "$tmp/run/inflow.csv" >"$tmp/b.json" 2>/dev/null
+if $py - "$tmp/a.json" "$tmp/b.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["collided_fraction"] == b["collided_fraction"] and a["contacts"] == b["contacts"], (a, b)
+assert b["grains"] == 60
+PY
+then passes=$((passes+1)); else echo "FAIL inflow replay"; fails=$((fails+1)); fi
+printf 'grain,time_s,outlet,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,radius_m\n0,0,0,0,0,0,0,0,9,abc\n' >"$tmp/bad_inflow.csv"
+check inflow_bad 2 "bad_inflow.csv:2: invalid radius_m 'abc'" -- "$bin" run --inflow "$tmp/bad_inflow.csv"
 
 check human 0 'collided fraction within +13 mm' -- "$bin" run --quiet --set powder.grains=40
 check collide_json 0 '"deflection_deg"' -- "$bin" collide --json --impact-parameter 0.5

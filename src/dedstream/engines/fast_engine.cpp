@@ -170,7 +170,7 @@ void FastRun::on_insert(const Event& e) {
     };
     while (overlaps_anything(at_step(), g.radius_m, t)) {
         if (!source_.redraw_position(g))
-            throw std::runtime_error("no free place on the outlet disc for grain " + std::to_string(g.id));
+            throw std::runtime_error("grain " + std::to_string(g.id) + " cannot enter: its place on the outlet is taken by a grain in flight and no other place can be drawn");
         ++stats_.insertion_redraws;
     }
     radius_[static_cast<std::size_t>(g.id)] = g.radius_m;

@@ -28,7 +28,7 @@ void insert_grain(TimeStepper& stepper, inflow::GrainSupply& source, inflow::Inf
     while (stepper.overlaps_any(p, g.radius_m)) {
         // A real grain (deflected back towards the outlet) is in the way.
         if (!source.redraw_position(g))
-            throw std::runtime_error("no free place on the outlet disc for grain " + std::to_string(g.id));
+            throw std::runtime_error("grain " + std::to_string(g.id) + " cannot enter: its place on the outlet is taken by a grain in flight and no other place can be drawn");
         ++stats.insertion_redraws;
         p = g.position + g.velocity * tau + gravity * (0.5 * tau * tau);
     }

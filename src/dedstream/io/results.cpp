@@ -1,5 +1,7 @@
 #include "dedstream/io/results.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +12,7 @@
 #include "dedstream/core/constants.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
 
 namespace dedstream::io {
@@ -102,6 +105,55 @@ void write_inflow_csv(std::ostream& out, const model::Case& c) {
     while (auto g = source.next())
         out << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", g->id, g->time_s, g->outlet, g->position.x,
                            g->position.y, g->position.z, g->velocity.x, g->velocity.y, g->velocity.z, g->radius_m);
+}
+
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path) {
+    std::ifstream f(path);
+    if (!f) throw CaseError(fmt::format("cannot read inflow file {}: no such file", path.string()));
+    const std::vector<std::string> columns = {"grain", "time_s", "outlet", "x_m", "y_m", "z_m",
+                                              "vx_m_s", "vy_m_s", "vz_m_s", "radius_m"};
+    std::string line;
+    std::getline(f, line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string expected;
+    for (const auto& c : columns) expected += (expected.empty() ? "" : ",") + c;
+    if (line != expected)
+        throw CaseError(fmt::format("{}:1: the header must be {}", path.string(), expected));
+    std::vector<inflow::InflowGrain> grains;
+    for (std::size_t number = 2; std::getline(f, line); ++number) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) continue;
+        std::stringstream row(line);
+        std::string cell;
+        double v[10];
+        for (std::size_t k = 0; k < columns.size(); ++k) {
+            if (!std::getline(row, cell, ','))
+                throw CaseError(fmt::format("{}:{}: missing column {}", path.string(), number, columns[k]));
+            char* end = nullptr;
+            v[k] = std::strtod(cell.c_str(), &end);
+            if (cell.empty() || *end != '\0' || !std::isfinite(v[k]))
+                throw CaseError(fmt::format("{}:{}: invalid {} '{}' (allowed: a finite number)", path.string(),
+                                            number, columns[k], cell));
+        }
+        inflow::InflowGrain g;
+        g.id = static_cast<std::int64_t>(v[0]);
+        g.time_s = v[1];
+        g.outlet = static_cast<int>(v[2]);
+        g.position = {v[3], v[4], v[5]};
+        g.velocity = {v[6], v[7], v[8]};
+        g.radius_m = v[9];
+        if (g.id != static_cast<std::int64_t>(grains.size()))
+            throw CaseError(fmt::format("{}:{}: grain {} out of order (allowed: grains numbered 0, 1, 2, ... in "
+                                        "order of entry)", path.string(), number, cell.empty() ? 0 : g.id));
+        if (!grains.empty() && g.time_s < grains.back().time_s)
+            throw CaseError(fmt::format("{}:{}: time_s {} is before the previous grain's (allowed: non-decreasing)",
+                                        path.string(), number, g.time_s));
+        if (!(g.radius_m > 0))
+            throw CaseError(fmt::format("{}:{}: invalid radius_m {} (allowed: > 0)", path.string(), number, g.radius_m));
+        grains.push_back(g);
+    }
+    if (grains.empty()) throw CaseError(fmt::format("{}: no grains", path.string()));
+    return grains;
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/observe/events.hpp"
 #include "dedstream/simulation.hpp"
@@ -20,6 +21,11 @@ void write_contacts_csv(std::ostream& out, const std::vector<observe::ContactRec
 // Every grain the case's inflow emits, as `grain,time_s,outlet,x_m,...` (the
 // engine-independent schedule, before any redraw an engine might need).
 void write_inflow_csv(std::ostream& out, const model::Case& c);
+
+// Reads an inflow table written by write_inflow_csv (or by hand / another
+// code): one grain per row, numbered 0..n-1 in order of entry time. Errors
+// name the file, the line and the column.
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path);
 
 // Writes DIR/case.toml, DIR/contacts.csv and, last, DIR/summary.json. Each file
 // is written to a temporary name and renamed, so a directory with a
