@@ -74,7 +74,13 @@ bool density_run_done(const std::filesystem::path& dir, const model::Case& c) {
         return false;
     std::stringstream text;
     text << toml_file.rdbuf();
-    return text.str() == io::case_to_toml(c);
+    if (text.str() != io::case_to_toml(c)) return false;
+    std::ifstream summary(dir / "summary.json");
+    try {
+        return nlohmann::json::parse(summary).value("results_revision", 0) == results_revision;
+    } catch (const std::exception&) {
+        return false;
+    }
 }
 
 void run_density_case(const sweep::NamedCase& n, const std::filesystem::path& dir, double interval_s) {

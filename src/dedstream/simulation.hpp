@@ -11,6 +11,10 @@
 
 namespace dedstream {
 
+// Bumped whenever a change to the engines can change results, so that stored
+// sweep points from an older revision are run again instead of reused.
+inline constexpr int results_revision = 2;  // 2: the fast engine keeps spins through free flight
+
 struct StandoffResult {
     double standoff_m = 0.0;
     std::int64_t collided_grains = 0;

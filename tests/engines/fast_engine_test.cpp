@@ -127,6 +127,61 @@ TEST(FastEngine, ThreeGrainContactMatchesTheReferenceEngine) {
 }
 
 namespace {
+struct FreeFlights final : observe::Observer {
+    std::map<std::int64_t, std::vector<std::pair<double, std::pair<Vec3, Vec3>>>> starts;
+    void on_free_flight(std::int64_t g, double t, const Vec3& x, const Vec3& v) override {
+        starts[g].push_back({t, {x, v}});
+    }
+};
+}  // namespace
+
+TEST(FastEngine, ASpinningGrainKeepsItsSpinIntoItsNextContact) {
+    // A hits B obliquely: B leaves spinning. Grain C is then aimed at B's free
+    // path; the B-C contact depends on B's surface velocity, i.e. its spin.
+    const double r = 15e-6;
+    const Vec3 centre{0, 0, 3e-3}, drift{0, 0, 9.0};
+    std::vector<inflow::InflowGrain> two = {grain(0, centre + Vec3{-40e-6, -15e-6, 0}, drift + Vec3{2, 0, 0}),
+                                            grain(1, centre, drift)};
+    FreeFlights flights;
+    {
+        model::Case c = stream_case(2, model::EngineKind::reference);
+        inflow::ListedSupply supply(two);
+        RunOptions o;
+        o.supply = &supply;
+        o.extra_observer = &flights;
+        const RunResult first = run_case(c, o);
+        ASSERT_EQ(first.contact_log.size(), 1u);
+        ASSERT_GT(norm(first.contact_log[0].spin_after_j), 1e3);  // B spins
+    }
+    // B's free flight after the contact, and where it is 20 us later.
+    const auto& [t0, state] = flights.starts.at(1).back();
+    const Vec3 g{0, 0, 9.81};
+    const double t_hit = t0 + 20e-6;
+    const Vec3 b_at = state.first + state.second * (t_hit - t0) + g * (0.5 * (t_hit - t0) * (t_hit - t0));
+    // C comes from +y at 3 m/s relative, offset 0.3 of a diameter across.
+    const Vec3 b_vel = state.second + g * (t_hit - t0);
+    const Vec3 c_vel = b_vel + Vec3{0, -3.0, 0};
+    const double t_enter = t_hit - 40e-6 / 3.0;
+    const Vec3 c_at_hit = b_at + Vec3{0.3 * 2 * r, std::sqrt(1 - 0.09) * 2 * r, 0};
+    const double back = t_hit - t_enter;
+    inflow::InflowGrain c3 = grain(2, c_at_hit - c_vel * back + g * (0.5 * back * back), c_vel - g * back);
+    c3.time_s = t_enter;
+    std::vector<inflow::InflowGrain> three = two;
+    three.push_back(c3);
+    const RunResult ref = run_listed(model::EngineKind::reference, three);
+    const RunResult fast = run_listed(model::EngineKind::fast, three);
+    auto bc = [](const RunResult& r) {
+        for (const auto& k : r.contact_log)
+            if (k.grain_i == 1 && k.grain_j == 2) return k;
+        ADD_FAILURE() << "no B-C contact";
+        return observe::ContactRecord{};
+    };
+    const auto a = bc(ref), b = bc(fast);
+    EXPECT_LT(relative_error(b.velocity_after_j, a.velocity_after_j), 1e-6);
+    EXPECT_LT(relative_error(b.spin_after_i, a.spin_after_i), 1e-6);
+}
+
+namespace {
 // Records every free-flight segment and every contact onset, to check by
 // brute force that no two free grains ever overlapped unnoticed.
 struct FlightLog final : observe::Observer {

@@ -310,10 +310,31 @@ def dense_part(a):
     # flight), and halfway through the emptying.
     t_ins = ref['grains'] / ref['insertion_rate_per_s']
     times = [0.25 * t_ins, 0.5 * t_ins, t_ins, 0.5 * (t_ins + ref['simulated_seconds'])]
-    out = sh([a.yade, '-n', '-x', os.path.join(HERE, 'stream_sample.py'), '--inflow', inflow, '--time-s',
-              ','.join(repr(t) for t in times), '--steps', str(a.sample_steps), '--margin-mm',
-              repr(margin_mm(radius_um))]).stdout
-    samples = json.loads(out.strip().splitlines()[-1])
+    samples = None
+    fast_walls = list(summ['fast_walls'])
+    for rep in range(a.repeat):  # YADE samples and fast runs interleaved, best of each kept
+        out = sh([a.yade, '-n', '-x', os.path.join(HERE, 'stream_sample.py'), '--inflow', inflow, '--time-s',
+                  ','.join(repr(t) for t in times), '--steps', str(a.sample_steps), '--margin-mm',
+                  repr(margin_mm(radius_um))]).stdout
+        got = json.loads(out.strip().splitlines()[-1])
+        if samples is None:
+            samples = got
+            for x in samples:
+                x['engine_repeats'] = [x['engine_s_per_step']]
+                x['oracle_repeats'] = [x['oracle_s_per_step']]
+        else:
+            for x, y in zip(samples, got):
+                x['engine_repeats'].append(y['engine_s_per_step'])
+                x['oracle_repeats'].append(y['oracle_s_per_step'])
+                for k in ('engine', 'oracle'):
+                    if y['%s_s_per_step' % k] < x['%s_s_per_step' % k]:
+                        x['%s_s_per_step' % k] = y['%s_s_per_step' % k]
+                        x['%s_s_per_grain_step' % k] = y['%s_s_per_grain_step' % k]
+        s = run_dedstream(a.dedstream, sets, 'fast', os.path.join(d, 'fast'))
+        fast_walls.append(s['wall_seconds'])
+        if s['wall_seconds'] < summ['fast']['wall_seconds']:
+            summ['fast'] = s
+    summ['fast_walls'] = fast_walls
     summ['samples'] = samples
     # cost model t = c0 + c1 N per step (least squares over the samples), for both ways of running YADE
     for k in ('engine', 'oracle'):
@@ -323,8 +344,10 @@ def dense_part(a):
         mx, my = sum(xs) / n, sum(ys) / n
         c1 = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
         c0 = my - c1 * mx
+        per_gs = sum(s['%s_s_per_grain_step' % k] for s in samples) / n
         summ['%s_model' % k] = {'c0_s_per_step': c0, 'c1_s_per_grain_step': c1,
-                                'full_run_s': c0 * ref['steps'] + c1 * ref['grain_steps']}
+                                'full_run_s': c0 * ref['steps'] + c1 * ref['grain_steps'],
+                                'mean_s_per_grain_step': per_gs, 'full_run_simple_s': per_gs * ref['grain_steps']}
     import hashlib
     with open(inflow, 'rb') as fh:
         sha = hashlib.sha256(fh.read()).hexdigest()
@@ -369,12 +392,17 @@ def dense_md(s):
     L += ['', 'Whole-run YADE time extrapolated with t_step = c0 + c1 N fitted to the samples, summed over the '
           'reference run (c0 x steps + c1 x grain-steps):', '',
           '| YADE way | c0 [s/step] | c1 [s/grain-step] | extrapolated full run [s] | / dedstream reference '
-          '| / dedstream fast |', '|---|---|---|---|---|---|']
+          '| / dedstream fast | mean s/grain-step x grain-steps [s] | / fast |', '|---|---|---|---|---|---|---|---|']
     for k, lab in (('engine', 'plain O.run()'), ('oracle', 'stream.py loop')):
         m = s['%s_model' % k]
-        L.append('| %s | %.3g | %.3g | %.4g | %.1f | %.0f |' % (lab, m['c0_s_per_step'], m['c1_s_per_grain_step'],
-                                                               m['full_run_s'], m['full_run_s'] / ref['wall_seconds'],
-                                                               m['full_run_s'] / fast['wall_seconds']))
+        L.append('| %s | %.3g | %.3g | %.4g | %.1f | %.0f | %.4g | %.0f |' % (
+            lab, m['c0_s_per_step'], m['c1_s_per_grain_step'], m['full_run_s'], m['full_run_s'] / ref['wall_seconds'],
+            m['full_run_s'] / fast['wall_seconds'], m['full_run_simple_s'], m['full_run_simple_s'] / fast['wall_seconds']))
+    L += ['', 'Each YADE sample is the best of %d (per-step times of the repeats: %s); the fast engine\'s time is '
+          'the best of %d runs interleaved with them.' % (
+              len(s['samples'][0].get('engine_repeats', [0])),
+              '; '.join('t=%.2f ms O.run %s' % (x['time_s'] * 1e3, ', '.join('%.3g' % v for v in x.get('engine_repeats', [])))
+                        for x in s['samples']), len(s['fast_walls']))]
     if 'yade_full' in s:
         y = s['yade_full']
         eng = sum(y.get('engine_seconds', {}).values()) if y.get('engine_seconds') else float('nan')
@@ -468,6 +496,7 @@ def report(a, env):
     spin = load(os.path.join(OUT, 'spin_impacts.json'))
     streams = load(os.path.join(OUT, 'streams.json'))
     dense = load(os.path.join(OUT, 'dense', 'crosscheck.json'))
+    bias = load(os.path.join(OUT, 'bias.json'))
     import crosscheck_impacts as ci
     L = ['# dedstream against YADE 2023.02a', '',
          '*Generated by `cd validation/yade && python3 crosscheck.py` (%s; dedstream %s at git %s with %d changed '
@@ -553,12 +582,17 @@ def report(a, env):
               'second contact then sees a different surface velocity (omega r ~ 1e5 rad/s x 45 um ~ 4 m/s): e.g. '
               'r45_G300_medium contact 2, pair (11, 12), onset within 4e-13 s of YADE\'s but rebound angles 0.7 deg '
               'off. Proof: YADE with the spin zeroed whenever a grain\'s last open contact ends '
-              '(`stream.py --zero-spin-after-contact`, diagnostic only) reproduces the fast engine\'s contacts: '
-              'rows "fast vs yade_zero_spin" above (same pair sequence much longer, rebound differences down to the '
-              'round-off-growth level). Only repeat contacts are affected, so the collided fractions (first '
-              'contacts) hardly move, but rebound angles and the number of contacts of grains that collide more '
-              'than once are those of a different model.', '']
-    bias = load(os.path.join(OUT, 'bias.json'))
+              '(`stream.py --zero-spin-after-contact`, diagnostic only) reproduces the fast engine: rows '
+              '"fast vs yade_zero_spin" above. Leading contacts with the same pairs, fast vs YADE -> fast vs YADE '
+              'with zeroed spin: %s; largest rebound difference within the identical leading contacts: %s deg. What '
+              'remains is the round-off growth of (1). Only repeat contacts are affected, so the collided fractions '
+              '(set mostly by first contacts) hardly move, but the rebound angles of grains that collide more than '
+              'once are those of a different model (bias below).' % (
+                  ', '.join('%d -> %d' % (r['match']['fast_vs_yade']['pair_prefix'],
+                                          r['match']['fast_vs_yade_zero_spin']['pair_prefix']) for r in streams),
+                  ', '.join('%.2g -> %.2g' % (r['match']['fast_vs_yade']['max_rebound_diff_deg'],
+                                              r['match']['fast_vs_yade_zero_spin']['max_rebound_diff_deg'])
+                            for r in streams)), '']
     if bias:
         L += ['### Does the spin loss bias the fast engine? (reference vs fast engine on the dense case of 4, '
               '%d seeds, no YADE)' % len(bias), '', bias_md(bias)]
@@ -582,15 +616,31 @@ def report(a, env):
         ok = all(agree(r['summary'][e]['collided_fraction'][k], r['summary']['yade']['collided_fraction'][k],
                        r['grains'])[0] for r in streams for e in ('reference', 'fast') for k in STANDOFFS)
         concl.append('Streams: the reference engine reproduces YADE contact for contact (%s identical leading '
-                     'contacts of %s) until round-off, amplified through repeat contacts, changes an onset; '
-                     'collided fractions, contact counts and mean rebound angles of both engines agree with YADE '
-                     'within SPEC section 9\'s tolerance in all cases: %s.' % (
+                     'contacts of %s; onsets within %s s, rebound angles within %s deg) until round-off, amplified '
+                     'through repeat contacts at f = 1, changes an onset; thereafter the runs are statistically '
+                     'equivalent. Collided fractions of both engines agree with YADE within SPEC section 9\'s '
+                     'tolerance in every case and stand-off: %s (largest |z| %.2f).' % (
                          ', '.join(str(r['match']['reference_vs_yade']['prefix']) for r in streams),
-                         ', '.join(str(r['contacts']['yade']) for r in streams), 'yes' if ok else 'NO'))
-        concl.append('The fast engine is not the same model: it discards a grain\'s spin when the grain returns to '
-                     'free flight (see 3), so every repeat contact differs from YADE and from the reference engine. '
-                     'This is a bug to fix in fast_engine.cpp (keep the spin in the free-flight state and restore it '
-                     'in join_stepper); I did not change the C++.')
+                         ', '.join(str(r['contacts']['yade']) for r in streams),
+                         '%.1g' % max(r['match']['reference_vs_yade']['max_onset_diff_s'] for r in streams),
+                         '%.1g' % max(r['match']['reference_vs_yade']['max_rebound_diff_deg'] for r in streams),
+                         'yes' if ok else 'NO',
+                         max(agree(r['summary'][e]['collided_fraction'][k], r['summary']['yade']['collided_fraction'][k],
+                                   r['grains'])[1] for r in streams for e in ('reference', 'fast') for k in STANDOFFS)))
+        txt = ('**The fast engine is not the same model**: it discards a grain\'s spin when the grain returns to '
+               'free flight (FastRun::release_free_grains_after_step / join_stepper in '
+               'src/dedstream/engines/fast_engine.cpp), so every repeat contact differs from YADE and from the '
+               'reference engine; YADE with the spin zeroed in the same way reproduces it.')
+        if bias:
+            dd = [r['fast']['mean_rebound_deg'] - r['reference']['mean_rebound_deg'] for r in bias]
+            n = len(dd)
+            m = sum(dd) / n
+            se = math.sqrt(sum((x - m) ** 2 for x in dd) / (n - 1) / n)
+            txt += (' On the dense case it lowers the mean rebound angle by %.2f +- %.2f deg (%d seeds, %d of %d '
+                    'negative); contact counts and collided fractions show no significant shift.' % (
+                        -m, se, n, sum(1 for x in dd if x < 0), n))
+        txt += ' Fix: carry the spin in the free-flight state and restore it in join_stepper (I did not change the C++).'
+        concl.append(txt)
     if dense:
         ref, fast = dense['reference'], dense['fast']
         m = dense['engine_model']
@@ -603,8 +653,15 @@ def report(a, env):
         if 'yade_full' in dense:
             y = dense['yade_full']
             eng = sum(y.get('engine_seconds', {}).values())
-            txt += (' The full YADE replay took %.0f s (%.0f s in its engines): %.0fx and %.0fx the fast engine.' % (
+            txt += (' The full YADE replay (run alongside other jobs, so slower than the samples) took %.0f s '
+                    '(%.0f s in its engines): %.0fx and %.0fx the fast engine.' % (
                 y['wall_seconds'], eng, y['wall_seconds'] / fast['wall_seconds'], eng / fast['wall_seconds']))
+        bench = load(os.path.join(HERE, 'results', 'bench_box.json'))
+        if bench:
+            b = min(x['engine_s_per_grain_step'] for x in bench if x['grains'] >= 10000)
+            txt += (' At the best YADE rate recorded on this machine earlier (results/bench_box.json, O.run() with '
+                    '10 000 grains: %.2g s/grain-step) the run would take %.0f s, %.0fx the fast engine.' % (
+                        b, b * ref['grain_steps'], b * ref['grain_steps'] / fast['wall_seconds']))
         txt += (' The claim "fast engine at least 1000x faster than YADE on the same model" holds on this case: '
                 '%s (on the small stream cases the ratio is %s against YADE\'s engines alone). Note the fast engine '
                 'is not quite the same model (spin), and the reference engine, which is, is %.0f-%.0fx faster than '

@@ -52,6 +52,7 @@ public:
           state_(static_cast<std::size_t>(total_), GrainState::pending),
           counter_(static_cast<std::size_t>(total_), 0),
           flight_(static_cast<std::size_t>(total_)),
+          spin_(static_cast<std::size_t>(total_)),
           radius_(static_cast<std::size_t>(total_), c.powder.radius_m),
           exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {}
 
@@ -101,6 +102,7 @@ private:
     std::vector<GrainState> state_;
     std::vector<std::uint32_t> counter_;
     std::vector<FreeFlight> flight_;
+    std::vector<Vec3> spin_;  // kept through free flight: no torque acts between contacts
     std::vector<double> radius_;
     std::vector<std::int64_t> exit_step_;
     std::optional<inflow::InflowGrain> pending_;
@@ -302,7 +304,8 @@ void FastRun::join_stepper(std::int64_t g, std::int64_t k) {
     grid_.remove(g);
     state_[i] = GrainState::stepped;
     ++counter_[i];
-    stepper_.add_grain(g, flight_[i].position(t, gravity_), flight_[i].velocity(t - 0.5 * dt_, gravity_), radius_[i]);
+    stepper_.add_grain(g, flight_[i].position(t, gravity_), flight_[i].velocity(t - 0.5 * dt_, gravity_), radius_[i],
+                       spin_[i]);
 }
 
 void FastRun::ensure_step_scheduled(std::int64_t k) {
@@ -365,6 +368,7 @@ void FastRun::release_free_grains_after_step() {
         const std::size_t slot = *stepper_.slot_of_grain(g);
         const Vec3 x = stepper_.grains().position(slot);
         const Vec3 v = stepper_.grains().velocity(slot) + gravity_ * (0.5 * dt_);
+        spin_[static_cast<std::size_t>(g)] = stepper_.grains().spin[slot];
         stepper_.remove_grain(slot);
         make_free(g, t, x, v, k);
     }

@@ -50,8 +50,9 @@ bool TimeStepper::overlaps_any(const Vec3& p, double r) const {
 }
 
 std::size_t TimeStepper::add_grain(std::int64_t grain_id, const Vec3& position, const Vec3& half_step_velocity,
-                                   double radius) {
+                                   double radius, const Vec3& spin) {
     const std::size_t slot = store_.append(grain_id, position, half_step_velocity, radius, config_.density_kg_m3);
+    store_.spin[slot] = spin;
     ref_x_.push_back(position.x);
     ref_y_.push_back(position.y);
     ref_z_.push_back(position.z);

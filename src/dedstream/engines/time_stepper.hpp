@@ -51,8 +51,10 @@ public:
 
     // True if a sphere at p of radius r would overlap a grain in flight.
     bool overlaps_any(const Vec3& p, double r) const;
-    // Adds a grain at the current step: position at t_k, velocity at t_k - dt/2.
-    std::size_t add_grain(std::int64_t grain_id, const Vec3& position, const Vec3& half_step_velocity, double radius);
+    // Adds a grain at the current step: position at t_k, velocity at t_k - dt/2,
+    // and its spin (which no force changes between contacts).
+    std::size_t add_grain(std::int64_t grain_id, const Vec3& position, const Vec3& half_step_velocity, double radius,
+                          const Vec3& spin = {});
     // Removes a grain (it left the domain); its open contacts end at time_s().
     void remove_grain(std::size_t slot);
     // Advances one step.

@@ -81,6 +81,7 @@ nlohmann::ordered_json summary_json(const RunResult& r) {
     j["grain_speed_m_s"] = r.grain_speed_m_s;
     j["insertion_rate_per_s"] = r.insertion_rate_per_s;
     j["focus_depth_mm"] = inflow::focus_depth_m(c.nozzle) / units::mm;
+    j["results_revision"] = results_revision;
     j["case"] = case_to_json(c);
     return j;
 }

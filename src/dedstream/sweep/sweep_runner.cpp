@@ -27,6 +27,7 @@ void store_point(const std::filesystem::path& dir, const SweepPoint& p, const Ru
     nlohmann::ordered_json values = nlohmann::ordered_json::object();
     for (const auto& [k, v] : p.values) values[k] = v;
     j["point"] = values;
+    j["results_revision"] = results_revision;
     j["case_toml"] = p.case_toml;
     j["summary"] = io::summary_json(r);
     io::write_file_atomically(point_path(dir, p), j.dump(1) + "\n");
@@ -46,6 +47,7 @@ std::optional<nlohmann::json> load_point(const std::filesystem::path& dir, const
     try {
         nlohmann::json j = nlohmann::json::parse(f);
         if (j.at("case_toml").get<std::string>() != point.case_toml) return std::nullopt;
+        if (j.value("results_revision", 0) != results_revision) return std::nullopt;  // computed by older code
         j.at("summary").at("collided_fraction");
         return j;
     } catch (const std::exception&) {
