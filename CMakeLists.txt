@@ -19,6 +19,14 @@ find_package(nlohmann_json REQUIRED)     # JSON summaries
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Link-time optimisation lets the event loop inline the contact and geometry
+# helpers that live in other files (measured in bench/engine_compare).
+include(CheckIPOSupported)
+check_ipo_supported(RESULT DEDSTREAM_IPO OUTPUT DEDSTREAM_IPO_WHY)
+if(DEDSTREAM_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(app)
 
