@@ -403,6 +403,19 @@ def dense_md(s):
               len(s['samples'][0].get('engine_repeats', [0])),
               '; '.join('t=%.2f ms O.run %s' % (x['time_s'] * 1e3, ', '.join('%.3g' % v for v in x.get('engine_repeats', [])))
                         for x in s['samples']), len(s['fast_walls']))]
+    part = load(os.path.join(OUT, 'dense', 'yade_partial.json'))
+    if part and part.get('inflow_sha256') != s.get('inflow_sha256'):
+        part = None  # made with another inflow file
+    if part:
+        L += ['', 'A full YADE replay of this inflow (stream.py --timing) was started as well; %s. YADE\'s contact '
+              'count at its last progress reports against dedstream\'s contacts with onset up to the same instant:'
+              % part['note'], '', '| t [ms] | YADE wall so far [s] | YADE contacts | reference | fast |', '|---|---|---|---|---|']
+        cr = [c['t'] for c in read_ded_contacts(os.path.join(OUT, 'dense', 'reference', 'contacts.csv'))]
+        cf = [c['t'] for c in read_ded_contacts(os.path.join(OUT, 'dense', 'fast', 'contacts.csv'))]
+        for p in part['progress']:
+            L.append('| %.4f | %.0f | %d | %d | %d |' % (p['t_s'] * 1e3, p['wall_s'], p['contacts'],
+                                                        sum(1 for t in cr if t <= p['t_s']),
+                                                        sum(1 for t in cf if t <= p['t_s'])))
     if 'yade_full' in s:
         y = s['yade_full']
         eng = sum(y.get('engine_seconds', {}).values()) if y.get('engine_seconds') else float('nan')
@@ -491,6 +504,62 @@ def environment(a):
             'dedstream': a.dedstream}
 
 
+def fast_keeps_spin(streams):
+    """True if the fast engine follows YADE rather than YADE with the spin zeroed after each contact."""
+    def score(k):
+        return (sum(r['match'][k]['pair_prefix'] for r in streams),
+                -sum(r['match'][k]['max_rebound_diff_deg'] for r in streams))
+    return score('fast_vs_yade') >= score('fast_vs_yade_zero_spin')
+
+
+def fast_paragraph(streams):
+    pp = ', '.join('%d / %d' % (r['match']['fast_vs_yade']['pair_prefix'],
+                                r['match']['fast_vs_yade_zero_spin']['pair_prefix']) for r in streams)
+    rb = ', '.join('%.2g / %.2g' % (r['match']['fast_vs_yade']['max_rebound_diff_deg'],
+                                    r['match']['fast_vs_yade_zero_spin']['max_rebound_diff_deg']) for r in streams)
+    txt = ('*Fast engine*: (1) its free flight is the exact parabola instead of the stepped leapfrog; the stepped '
+           'velocity carries accumulated rounding (e.g. 5e-12 m/s in v_z after 1.4e5 steps), so even first contacts '
+           'differ from YADE and the reference engine by ~1e-7 to 1e-5 deg (onset-phase amplification of a ~1e-16 s '
+           'onset shift), and the identical run ends sooner than the reference engine\'s. (2) Spin: the fast engine '
+           'before commit 87b4e82 ("Fast engine keeps spins through free flight") discarded a grain\'s spin when it '
+           'returned to free flight (FastRun::release_free_grains_after_step / join_stepper re-added it through '
+           'TimeStepper::add_grain with zero spin), which this cross-check found: a grain\'s next contact then saw a '
+           'surface velocity off by omega r ~ 1e5 rad/s x 45 um ~ 4 m/s (e.g. r45_G300_medium, contact 2, pair '
+           '(11, 12): onset within 4e-13 s of YADE\'s, rebound angles 0.7 deg off). The diagnostic '
+           '`stream.py --zero-spin-after-contact` (YADE with the spin zeroed whenever a grain\'s last open contact '
+           'ends) tells the two behaviours apart. Leading contacts with the same pairs, fast vs YADE / fast vs '
+           'zero-spin YADE: %s; largest rebound difference within the identical leading contacts: %s deg. ' % (pp, rb))
+    if fast_keeps_spin(streams):
+        txt += ('The fast engine measured here follows YADE, not the zero-spin variant: it keeps the spin.')
+    else:
+        txt += ('**The fast engine measured here follows the zero-spin variant: it drops the spin.** Only repeat '
+                'contacts are affected, so collided fractions hardly move, but rebound angles of grains that collide '
+                'more than once are those of a different model.')
+    return txt
+
+
+def fast_conclusion(streams, bias):
+    if fast_keeps_spin(streams):
+        txt = ('Fast engine: same model as YADE and the reference engine (it keeps spins through free flight since '
+               'commit 87b4e82; before, it dropped them, which this cross-check found); its contacts depart from '
+               'YADE\'s sooner than the reference engine\'s only because its exact free flight differs from stepped '
+               'free flight by round-off.')
+    else:
+        txt = ('**The fast engine is not the same model**: it discards a grain\'s spin when the grain returns to '
+               'free flight (FastRun::release_free_grains_after_step / join_stepper in '
+               'src/dedstream/engines/fast_engine.cpp); YADE with the spin zeroed in the same way reproduces it.')
+    if bias:
+        dd = [r['fast']['mean_rebound_deg'] - r['reference']['mean_rebound_deg'] for r in bias]
+        dc = [r['fast']['contacts'] - r['reference']['contacts'] for r in bias]
+        n = len(dd)
+        m, mc = sum(dd) / n, sum(dc) / n
+        se = math.sqrt(sum((x - m) ** 2 for x in dd) / (n - 1) / n)
+        sec = math.sqrt(sum((x - mc) ** 2 for x in dc) / (n - 1) / n)
+        txt += (' Fast minus reference on the dense case over %d seeds: mean rebound angle %+.3f +- %.3f deg '
+                '(%d of %d negative), contacts %+.0f +- %.0f.' % (n, m, se, sum(1 for x in dd if x < 0), n, mc, sec))
+    return txt
+
+
 def report(a, env):
     imp = load(os.path.join(OUT, 'impacts.json'))
     spin = load(os.path.join(OUT, 'spin_impacts.json'))
@@ -572,30 +641,10 @@ def report(a, env):
               'disappears. With dispersion `none` the grains of one outlet fly on nearly the same line and meet '
               'repeatedly, so this happens sooner. This is chaos, not a model difference; the totals agree within '
               'the statistical tolerance.', '',
-              '*Fast engine*: it differs from the reference engine in two ways. (1) Free flight is the exact parabola '
-              'instead of the stepped leapfrog: the stepped velocity carries accumulated rounding (e.g. 5e-12 m/s in '
-              'v_z after 1.4e5 steps), so even first contacts differ by 1e-7 to 1e-5 deg. (2) **It drops the spin**: '
-              '`FastRun::release_free_grains_after_step()` (src/dedstream/engines/fast_engine.cpp) hands a grain back '
-              'to free flight with only x and v (`FreeFlight::from_state`), and `join_stepper()` re-adds it through '
-              '`TimeStepper::add_grain`, which starts with zero spin (GrainStore::append). In YADE, in the reference '
-              'engine and in the paper\'s model the angular velocity is kept in free flight (no torque acts). A grain\'s '
-              'second contact then sees a different surface velocity (omega r ~ 1e5 rad/s x 45 um ~ 4 m/s): e.g. '
-              'r45_G300_medium contact 2, pair (11, 12), onset within 4e-13 s of YADE\'s but rebound angles 0.7 deg '
-              'off. Proof: YADE with the spin zeroed whenever a grain\'s last open contact ends '
-              '(`stream.py --zero-spin-after-contact`, diagnostic only) reproduces the fast engine: rows '
-              '"fast vs yade_zero_spin" above. Leading contacts with the same pairs, fast vs YADE -> fast vs YADE '
-              'with zeroed spin: %s; largest rebound difference within the identical leading contacts: %s deg. What '
-              'remains is the round-off growth of (1). Only repeat contacts are affected, so the collided fractions '
-              '(set mostly by first contacts) hardly move, but the rebound angles of grains that collide more than '
-              'once are those of a different model (bias below).' % (
-                  ', '.join('%d -> %d' % (r['match']['fast_vs_yade']['pair_prefix'],
-                                          r['match']['fast_vs_yade_zero_spin']['pair_prefix']) for r in streams),
-                  ', '.join('%.2g -> %.2g' % (r['match']['fast_vs_yade']['max_rebound_diff_deg'],
-                                              r['match']['fast_vs_yade_zero_spin']['max_rebound_diff_deg'])
-                            for r in streams)), '']
+              fast_paragraph(streams), '']
     if bias:
-        L += ['### Does the spin loss bias the fast engine? (reference vs fast engine on the dense case of 4, '
-              '%d seeds, no YADE)' % len(bias), '', bias_md(bias)]
+        L += ['### Reference vs fast engine over seeds (the dense case of 4, %d seeds, no YADE): is there a bias?' %
+              len(bias), '', bias_md(bias)]
     if streams:
         L += ['## 4. Speed', '', 'Same inflow, one thread each. "YADE engines only" is the sum of YADE\'s engine '
               'execTime (stream.py --timing), i.e. what plain `O.run()` would cost without stream.py\'s per-step '
@@ -627,20 +676,7 @@ def report(a, env):
                          'yes' if ok else 'NO',
                          max(agree(r['summary'][e]['collided_fraction'][k], r['summary']['yade']['collided_fraction'][k],
                                    r['grains'])[1] for r in streams for e in ('reference', 'fast') for k in STANDOFFS)))
-        txt = ('**The fast engine is not the same model**: it discards a grain\'s spin when the grain returns to '
-               'free flight (FastRun::release_free_grains_after_step / join_stepper in '
-               'src/dedstream/engines/fast_engine.cpp), so every repeat contact differs from YADE and from the '
-               'reference engine; YADE with the spin zeroed in the same way reproduces it.')
-        if bias:
-            dd = [r['fast']['mean_rebound_deg'] - r['reference']['mean_rebound_deg'] for r in bias]
-            n = len(dd)
-            m = sum(dd) / n
-            se = math.sqrt(sum((x - m) ** 2 for x in dd) / (n - 1) / n)
-            txt += (' On the dense case it lowers the mean rebound angle by %.2f +- %.2f deg (%d seeds, %d of %d '
-                    'negative); contact counts and collided fractions show no significant shift.' % (
-                        -m, se, n, sum(1 for x in dd if x < 0), n))
-        txt += ' Fix: carry the spin in the free-flight state and restore it in join_stepper (I did not change the C++).'
-        concl.append(txt)
+        concl.append(fast_conclusion(streams, bias))
     if dense:
         ref, fast = dense['reference'], dense['fast']
         m = dense['engine_model']
@@ -662,17 +698,22 @@ def report(a, env):
             txt += (' At the best YADE rate recorded on this machine earlier (results/bench_box.json, O.run() with '
                     '10 000 grains: %.2g s/grain-step) the run would take %.0f s, %.0fx the fast engine.' % (
                         b, b * ref['grain_steps'], b * ref['grain_steps'] / fast['wall_seconds']))
-        txt += (' The claim "fast engine at least 1000x faster than YADE on the same model" holds on this case: '
-                '%s (on the small stream cases the ratio is %s against YADE\'s engines alone). Note the fast engine '
-                'is not quite the same model (spin), and the reference engine, which is, is %.0f-%.0fx faster than '
-                'YADE\'s engines.' % (
-                    'yes' if m['full_run_s'] / fast['wall_seconds'] >= 1000 else 'NO',
-                    ', '.join('%.0f' % (sum(r['summary']['yade']['engine_seconds'].values()) /
-                                        r['summary']['fast']['wall_seconds']) for r in streams) if streams else '-',
-                    min(sum(r['summary']['yade']['engine_seconds'].values()) / r['summary']['reference']['wall_seconds']
-                        for r in streams) if streams else float('nan'),
-                    max(sum(r['summary']['yade']['engine_seconds'].values()) / r['summary']['reference']['wall_seconds']
-                        for r in streams) if streams else float('nan')))
+        ests = [m['full_run_s'], o['full_run_s']] + ([b * ref['grain_steps']] if bench else [])
+        ratios = [e / fast['wall_seconds'] for e in ests]
+        verdict = ('yes' if min(ratios) >= 1000 else 'NO' if max(ratios) < 1000 else
+                   'borderline: %.0fx to %.0fx depending on which YADE timing is used' % (min(ratios), max(ratios)))
+        eng_ratio = [sum(r['summary']['yade']['engine_seconds'].values()) / r['summary']['fast']['wall_seconds']
+                     for r in streams] if streams else []
+        ref_ratio = [sum(r['summary']['yade']['engine_seconds'].values()) / r['summary']['reference']['wall_seconds']
+                     for r in streams] if streams else []
+        txt += (' Claim "fast engine at least 1000x faster than YADE on the same model", this case: %s. Small stream '
+                'cases (YADE\'s engine time alone / fast): %s. The reference engine is %s x faster than YADE\'s '
+                'engines on the small cases and %.0fx on the dense one. All timings are single-thread wall times on '
+                'a 2-CPU machine shared with other work (load average %.1f at the start), so they carry tens of per '
+                'cent of noise.' % (
+                    verdict, ', '.join('%.0fx' % x for x in eng_ratio) or '-',
+                    ('%.0f-%.0f' % (min(ref_ratio), max(ref_ratio))) if ref_ratio else '-',
+                    m['full_run_s'] / ref['wall_seconds'], env['loadavg'][0]))
         concl.append(txt)
     L += ['- ' + c for c in concl]
     with open(os.path.join(HERE, 'CROSSCHECK.md'), 'w') as fh:
