@@ -1327,8 +1327,9 @@ def make_convergence_figure(conv, outdir):
         a.grid(alpha=0.3)
     ax[0].set_ylabel("mean rebound angle [deg]")
     ax[1].set_ylabel("collided fraction [–]")
-    ax[0].legend(fontsize=7)
-    ax[1].legend(fontsize=6, ncol=2)
+    ax[0].legend(fontsize=7, loc="best")
+    ax[1].set_ylim(0.0, 1.0)
+    ax[1].legend(fontsize=6, ncol=3, loc="lower center")
     fig.tight_layout()
     save(fig, outdir, "fig8_convergence")
     with open(os.path.join(outdir, "fig8_convergence.csv"), "w", encoding="utf-8") as out:
