@@ -70,7 +70,7 @@ int run(const RunArgs& args) {
     if (!args.inflow_file.empty()) {
         // Replay a recorded inflow: the grains, their entry times and states come
         // from the file; the case still gives material, domain and engine.
-        listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file));
+        listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file, c.powder.radius_m));
         options.supply = listed.get();
     }
     options.progress = &bar;

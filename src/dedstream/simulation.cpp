@@ -22,7 +22,8 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (options.keep_contacts) observers.add(log);
     if (options.extra_observer) observers.add(*options.extra_observer);
 
-    auto engine = engines::make_engine(c.run.engine);
+    std::unique_ptr<engines::Engine> own_engine = options.engine ? nullptr : engines::make_engine(c.run.engine);
+    engines::Engine* engine = options.engine ? options.engine : own_engine.get();
     const auto start = std::chrono::steady_clock::now();
     RunResult r;
     r.stats = engine->run(c, supply, observers, options.progress);

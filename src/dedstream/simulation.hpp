@@ -42,6 +42,7 @@ struct RunOptions {
     engines::ProgressSink* progress = nullptr;
     observe::Observer* extra_observer = nullptr;  // e.g. a density-map sampler
     inflow::GrainSupply* supply = nullptr;         // grains from elsewhere than the case's inflow
+    engines::Engine* engine = nullptr;             // instead of run.engine's (tests, benchmarks)
 };
 
 RunResult run_case(const model::Case& c, const RunOptions& options = {});

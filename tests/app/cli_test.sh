@@ -69,6 +69,9 @@ PY
 then passes=$((passes+1)); else echo "FAIL inflow replay"; fails=$((fails+1)); fi
 printf 'grain,time_s,outlet,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,radius_m\n0,0,0,0,0,0,0,0,9,abc\n' >"$tmp/bad_inflow.csv"
 check inflow_bad 2 "bad_inflow.csv:2: invalid radius_m 'abc'" -- "$bin" run --inflow "$tmp/bad_inflow.csv"
+# A recorded inflow replayed with another grain size is refused (monodisperse model).
+check inflow_radius 2 "inflow.csv:2: radius_m 1.5e-05 differs from the case's powder.radius_um = 25" -- \
+    "$bin" run --inflow "$tmp/run/inflow.csv" --set powder.radius_um=25
 
 check human 0 'collided fraction within +13 mm' -- "$bin" run --quiet --set powder.grains=40
 check collide_json 0 '"deflection_deg"' -- "$bin" collide --json --impact-parameter 0.5

@@ -201,15 +201,16 @@ struct FlightLog final : observe::Observer {
     }
     void on_grain_left(std::int64_t g, double t, const Vec3&, const Vec3&) override { left[g] = t; }
 };
-}  // namespace
 
-TEST(FastEngine, NoContactIsMissedBetweenFreeGrains) {
+// Runs the case with the engine and checks every pair of free-flight pieces
+// on every grid step near their closest approach. Returns the run.
+RunResult run_checking_no_contact_is_missed(const model::Case& c, engines::Engine& engine) {
     FlightLog log;
-    model::Case c = stream_case(400, model::EngineKind::fast);
     RunOptions o;
     o.extra_observer = &log;
+    o.engine = &engine;
     const RunResult r = run_case(c, o);
-    ASSERT_GT(r.contacts, 50);
+    EXPECT_GT(r.contacts, 50);
     const double dt = engines::time_step_s(c);
     const Vec3 g{0, 0, standard_gravity_m_s2};
 
@@ -252,11 +253,58 @@ TEST(FastEngine, NoContactIsMissedBetweenFreeGrains) {
                     for (std::int64_t k : {lo, hi - 1, lo + static_cast<std::int64_t>(std::floor(s)),
                                            lo + static_cast<std::int64_t>(std::ceil(s))}) {
                         k = std::clamp(k, lo, hi - 1);
-                        ASSERT_GE(norm(at(q, k) - at(p, k)), 30e-6 * (1 - 1e-9))
+                        EXPECT_GE(norm(at(q, k) - at(p, k)), 2 * c.powder.radius_m * (1 - 1e-9))
                             << "grains " << a->first << " and " << b->first << " overlap at step " << k;
+                        if (norm(at(q, k) - at(p, k)) < 2 * c.powder.radius_m * (1 - 1e-9)) return r;
                     }
                 }
     EXPECT_GT(pairs_checked, 10000);
+    return r;
+}
+
+}  // namespace
+
+TEST(FastEngine, NoContactIsMissedBetweenFreeGrains) {
+    engines::FastEngine engine;
+    run_checking_no_contact_is_missed(stream_case(400, model::EngineKind::fast), engine);
+}
+
+// Cells only sort the free grains: their shape and drift may change the cost,
+// never a prediction. Poor choices (the smallest legal cells, no drift, a
+// drift against the stream, long thin cells with a sideways drift) must miss
+// nothing and give the very same contacts, bit for bit: simultaneous touches
+// run in the order of their grains, whoever found them.
+TEST(FastEngine, CellShapeAndDriftChangeTheCostButNotTheResult) {
+    model::Case c = stream_case(400, model::EngineKind::fast);
+    c.process.carrier_gas_m3_s = 2 * units::litre_per_min;  // the densest stream
+    engines::FastEngine tuned;
+    const RunResult want = run_case(c, RunOptions{.engine = &tuned});
+    ASSERT_GT(want.contacts, 50);
+    std::vector<engines::FastEngineTuning> poor(4);
+    poor[0].lateral_edge_diameters = poor[0].axial_edge_diameters = 1.0;
+    poor[1].drift_m_s = Vec3{0, 0, 0};
+    poor[2].drift_m_s = Vec3{0, 0, -9.0};
+    poor[2].axial_edge_diameters = 20.0;
+    poor[3] = {.lateral_edge_diameters = 1.5, .axial_edge_diameters = 30.0, .drift_m_s = Vec3{1.0, -2.0, 5.0}};
+    for (const auto& tuning : poor) {
+        engines::FastEngine engine(tuning);
+        const RunResult got = run_checking_no_contact_is_missed(c, engine);
+        ASSERT_EQ(got.contact_log.size(), want.contact_log.size());
+        for (std::size_t k = 0; k < want.contact_log.size(); ++k) {
+            const auto &x = got.contact_log[k], &y = want.contact_log[k];
+            ASSERT_EQ(x.grain_i, y.grain_i) << k;
+            ASSERT_EQ(x.grain_j, y.grain_j) << k;
+            ASSERT_EQ(x.onset_time_s, y.onset_time_s) << k;
+            ASSERT_EQ(x.velocity_after_i, y.velocity_after_i) << k;
+            ASSERT_EQ(x.spin_after_j, y.spin_after_j) << k;
+        }
+        EXPECT_NE(got.stats.events, want.stats.events);  // the cells did change: other crossings
+    }
+}
+
+TEST(FastEngine, RefusesCellsSmallerThanAGrain) {
+    EXPECT_THROW(engines::FastEngine({.lateral_edge_diameters = 0.9}), std::invalid_argument);
+    EXPECT_THROW(engines::FastEngine({.axial_edge_diameters = 0.0}), std::invalid_argument);
 }
 
 TEST(FastEngine, SameSeedSameResultAndEveryGrainAccountedFor) {

@@ -20,7 +20,11 @@ enum class EventKind : std::uint8_t { insert = 0, exit = 1, touch = 2, step = 3,
 // touch, step) happen at t_k = k dt exactly; their step is recovered from the time.
 struct Event {
     double time = 0.0;
-    std::uint64_t order = 0;  // kind (top 3 bits), axis (2 bits), then the sequence of prediction
+    // kind (top 3 bits), axis (2 bits), then a tie-break: for touches the two
+    // grains (so that simultaneous touches are taken in an order that does not
+    // depend on which cell or event found them first), for the rest the
+    // sequence of prediction.
+    std::uint64_t order = 0;
     std::int32_t a = -1, b = -1;  // grains
     std::uint32_t counter_a = 0, counter_b = 0;
 
@@ -34,6 +38,10 @@ inline Event make_event(EventKind kind, double time, std::int64_t a = -1, std::i
     Event e;
     e.time = time;
     e.order = (static_cast<std::uint64_t>(kind) << 61) | (static_cast<std::uint64_t>(axis) << 59);
+    if (kind == EventKind::touch) {  // grain ids are below 2^29 (case files allow 1e8 grains)
+        const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
+        e.order |= (lo << 29) | hi;
+    }
     e.a = static_cast<std::int32_t>(a);
     e.b = static_cast<std::int32_t>(b);
     e.counter_a = counter_a;
@@ -46,14 +54,14 @@ inline Event make_event(EventKind kind, double time, std::int64_t a = -1, std::i
 // the next few thousand buckets are plain vectors, and events beyond them wait
 // in an overflow heap. Push and pop cost O(1) on average instead of O(log n)
 // on a heap of every grain's next crossing. The order of events is the same
-// total order as a single heap's: (time, kind, sequence).
+// total order as a single heap's: (time, kind, tie-break).
 class EventQueue {
 public:
     explicit EventQueue(double bucket_width_s = 1e-7, std::size_t buckets = 4096)
         : width_(bucket_width_s), ring_(buckets) {}
 
     void push(Event e) {
-        e.order |= next_sequence_++;  // ties: kind first, then order of prediction (deterministic)
+        if (e.kind() != EventKind::touch) e.order |= next_sequence_++;  // ties: order of prediction
         ++size_;
         const std::int64_t b = bucket_of(e.time);
         if (b <= current_) {

@@ -5,9 +5,11 @@
 
 namespace dedstream::engines {
 
-FallingFrameGrid::FallingFrameGrid(const Vec3& edge_m, std::size_t bucket_hint, std::size_t max_grains)
+FallingFrameGrid::FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint,
+                                   std::size_t max_grains)
     : edge_(edge_m),
       inv_edge_{1.0 / edge_m.x, 1.0 / edge_m.y, 1.0 / edge_m.z},
+      drift_(drift_m_s),
       next_(max_grains, -1),
       prev_(max_grains, -1),
       key_(max_grains, 0),

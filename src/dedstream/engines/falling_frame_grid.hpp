@@ -20,13 +20,21 @@ public:
     // Cells are boxes of edge (e.x, e.y, e.z); the smallest edge must be at
     // least the largest contact distance. Along the stream (z) a longer edge
     // means fewer crossings.
-    FallingFrameGrid(const Vec3& edge_m, std::size_t bucket_hint, std::size_t max_grains);
+    //
+    // The cells drift through the falling frame at the constant velocity
+    // `drift`: a cell is a box in Y = X - drift t. Choosing the stream's
+    // common velocity makes the grains nearly at rest among the cells, so
+    // they cross few walls; any drift is correct, only the cost changes.
+    FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains);
 
     const Vec3& edge() const { return edge_; }
-    Cell cell_of(const Vec3& X) const {
-        return {static_cast<std::int64_t>(std::floor(X.x * inv_edge_.x)),
-                static_cast<std::int64_t>(std::floor(X.y * inv_edge_.y)),
-                static_cast<std::int64_t>(std::floor(X.z * inv_edge_.z))};
+    const Vec3& drift() const { return drift_; }
+    // The cell holding falling-frame position X at time t.
+    Cell cell_of(const Vec3& X, double t) const {
+        const Vec3 Y = X - drift_ * t;
+        return {static_cast<std::int64_t>(std::floor(Y.x * inv_edge_.x)),
+                static_cast<std::int64_t>(std::floor(Y.y * inv_edge_.y)),
+                static_cast<std::int64_t>(std::floor(Y.z * inv_edge_.z))};
     }
     const Cell& cell(std::int64_t grain) const { return cell_of_grain_[static_cast<std::size_t>(grain)]; }
 
@@ -47,6 +55,17 @@ public:
         for (std::int64_t dz = -1; dz <= 1; ++dz)
             for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dx = -1; dx <= 1; ++dx) for_each_in({c[0] + dx, c[1] + dy, c[2] + dz}, visit);
+    }
+    // The cells meeting the cube of half-edge `reach` around the falling-frame
+    // position X at time t: all that can hold a grain centre within `reach`
+    // of X. Usually one cell, as a cell edge is several contact distances.
+    template <typename Visit>
+    void for_each_within(const Vec3& X, double t, double reach, Visit&& visit) const {
+        const Vec3 r{reach, reach, reach};
+        const Cell lo = cell_of(X - r, t), hi = cell_of(X + r, t);
+        for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                for (std::int64_t x = lo[0]; x <= hi[0]; ++x) for_each_in({x, y, z}, visit);
     }
     // The 9 cells that become neighbours when a grain moves from c one cell
     // along `axis` in `direction`: the far slab of the new cell's stencil.
@@ -78,6 +97,7 @@ private:
 
     Vec3 edge_;
     Vec3 inv_edge_;
+    Vec3 drift_;
     int shift_;
     std::vector<std::int64_t> head_;
     std::vector<std::int64_t> next_, prev_;

@@ -31,9 +31,21 @@ std::size_t expected_in_flight(const model::Case& c, double speed) {
     return static_cast<std::size_t>(std::min<double>(static_cast<double>(c.powder.grains), 2.0 * rate * crossing)) + 1;
 }
 
+// The velocity the cells drift at: the streams' common falling-frame velocity,
+// their axial part (the outlets' lateral parts cancel), for a grain entering
+// halfway through the insertion (a free grain's falling-frame velocity is
+// v - g t_entry). Any value is correct; this one makes grains cross few walls.
+Vec3 stream_drift(const model::Case& c, const Vec3& gravity) {
+    const double speed = inflow::grain_speed_m_s(c);
+    const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
+    const double mid_entry_s = rate > 0.0 ? 0.5 * static_cast<double>(c.powder.grains) / rate : 0.0;
+    return Vec3{0.0, 0.0, speed * std::cos(c.nozzle.inclination_rad)} - gravity * mid_entry_s;
+}
+
 class FastRun {
 public:
-    FastRun(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer, ProgressSink* progress)
+    FastRun(const model::Case& c, const FastEngineTuning& tuning, inflow::GrainSupply& supply,
+            observe::Observer& observer, ProgressSink* progress)
         : case_(c),
           observer_(observer),
           progress_(progress),
@@ -43,7 +55,9 @@ public:
           box_(DomainBox::of(c)),
           source_(supply),
           stepper_(config_, observer),
-          grid_(Vec3{1.0, 1.0, cell_stretch_z} * (2.0 * c.powder.radius_m * cell_factor),
+          grid_(Vec3{tuning.lateral_edge_diameters, tuning.lateral_edge_diameters, tuning.axial_edge_diameters} *
+                    (2.0 * c.powder.radius_m),
+                tuning.drift_m_s.value_or(stream_drift(c, gravity_)),
                 2 * std::min<std::size_t>(expected_in_flight(c, inflow::grain_speed_m_s(c)),
                                           static_cast<std::size_t>(supply.total())),
                 static_cast<std::size_t>(supply.total())),
@@ -57,12 +71,6 @@ public:
           exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {}
 
     RunStats run();
-
-    // Cell edge over grain diameter. Larger cells mean fewer crossings but more
-    // neighbours per crossing; bench/fast_engine_bench measures the trade-off.
-    static constexpr double cell_factor = 4.0;
-    // Cells are this much longer along z, the stream's direction: fewer crossings.
-    static constexpr double cell_stretch_z = 4.0;
 
 private:
     void schedule_next_insertion();
@@ -104,6 +112,7 @@ private:
     std::vector<FreeFlight> flight_;
     std::vector<Vec3> spin_;  // kept through free flight: no torque acts between contacts
     std::vector<double> radius_;
+    double max_radius_ = 0.0;  // of the grains inserted so far
     std::vector<std::int64_t> exit_step_;
     std::optional<inflow::InflowGrain> pending_;
     std::int64_t scheduled_step_ = -1;  // the grid step a Step event is queued for
@@ -154,7 +163,7 @@ bool FastRun::overlaps_anything(const Vec3& x, double r, double t) const {
     if (stepper_.overlaps_any(x, r)) return true;
     const Vec3 X = x - gravity_ * (0.5 * t * t);
     bool hit = false;
-    grid_.for_each_near(grid_.cell_of(X), [&](std::int64_t j) {
+    grid_.for_each_within(X, t, r + max_radius_, [&](std::int64_t j) {
         const double reach = r + radius_[static_cast<std::size_t>(j)];
         if (norm2(flight_[static_cast<std::size_t>(j)].frame_position(t) - X) < reach * reach) hit = true;
     });
@@ -176,6 +185,7 @@ void FastRun::on_insert(const Event& e) {
         ++stats_.insertion_redraws;
     }
     radius_[static_cast<std::size_t>(g.id)] = g.radius_m;
+    max_radius_ = std::max(max_radius_, g.radius_m);
     observer_.on_grain_inserted(g.id, g.time_s, g.position, g.velocity);
     ++stats_.grains_inserted;
     make_free(g.id, g.time_s, g.position, g.velocity, step_of(e));
@@ -208,7 +218,7 @@ void FastRun::make_free(std::int64_t g, double t_anchor, const Vec3& x, const Ve
     queue_.push(make_event(EventKind::exit, step_time(k_exit, dt_), g, -1, counter_[i]));
     if (k_exit == first_step) return;  // already outside: leaves at once
 
-    grid_.insert(g, grid_.cell_of(flight_[i].frame_position(t_now)));
+    grid_.insert(g, grid_.cell_of(flight_[i].frame_position(t_now), t_now));
     predict_crossing(g, t_now);
     grid_.for_each_near(grid_.cell(g), [&](std::int64_t j) {
         if (j != g) predict_touch(g, j, t_now, first_step);
@@ -222,11 +232,19 @@ void FastRun::predict_crossing(std::int64_t g, double t_now) {
     const double edges[3] = {grid_.edge().x, grid_.edge().y, grid_.edge().z};
     double best = std::numeric_limits<double>::infinity();
     int axis = -1;
-    const double U[3] = {f.U.x, f.U.y, f.U.z}, P[3] = {f.P.x, f.P.y, f.P.z};
+    // In cell coordinates Y = X - drift t the grain moves at U - drift.
+    const Vec3 V = f.U - grid_.drift();
+    const double U[3] = {V.x, V.y, V.z}, P[3] = {f.P.x, f.P.y, f.P.z};
     for (int a = 0; a < 3; ++a) {
         if (U[a] == 0.0) continue;
         const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edges[a];
-        const double t = std::max((wall - P[a]) / U[a], t_now);
+        const double t_wall = (wall - P[a]) / U[a];
+        // The grain is in its cell now, so its next wall is ahead (up to
+        // round-off). If not, the cells have lost track of it: stop, rather
+        // than chase it with crossings at one instant for ever.
+        if (t_wall < t_now - 1e-6 * edges[a] / std::abs(U[a]))
+            throw std::logic_error("fast engine: grain " + std::to_string(g) + " has left its cell unnoticed");
+        const double t = std::max(t_wall, t_now);
         if (t < best) {
             best = t;
             axis = a;
@@ -240,7 +258,8 @@ void FastRun::on_cross(const Event& e) {
     if (!valid(e.a, e.counter_a, GrainState::free)) return;
     const auto i = static_cast<std::size_t>(e.a);
     const int axis = e.axis();
-    const double u = axis == 0 ? flight_[i].U.x : axis == 1 ? flight_[i].U.y : flight_[i].U.z;
+    const Vec3 V = flight_[i].U - grid_.drift();
+    const double u = axis == 0 ? V.x : axis == 1 ? V.y : V.z;
     const int direction = u > 0.0 ? 1 : -1;
     grid_.step_cell(e.a, axis, direction);
     const std::int64_t first = first_step_at_or_after(e.time, dt_);
@@ -291,8 +310,8 @@ void FastRun::on_touch(const Event& e) {
         stepper_.skip_to_step(k);
     else
         k = stepper_.step_index();
-    join_stepper(e.a, k);
-    join_stepper(e.b, k);
+    join_stepper(std::min(e.a, e.b), k);  // in the order of ids, whoever predicted the touch
+    join_stepper(std::max(e.a, e.b), k);
     ensure_step_scheduled(k);
 }
 
@@ -331,12 +350,13 @@ void FastRun::on_step(const Event& e) {
             if (!g.alive[s]) continue;
             const Vec3 X = g.position(s) - gravity_ * (0.5 * t * t);
             const double r = g.radius[s];
-            grid_.for_each_near(grid_.cell_of(X), [&](std::int64_t j) {
+            grid_.for_each_within(X, t, r + max_radius_, [&](std::int64_t j) {
                 const double reach = r + radius_[static_cast<std::size_t>(j)];
                 if (norm2(flight_[static_cast<std::size_t>(j)].frame_position(t) - X) < reach * reach)
                     found.push_back(j);
             });
         }
+        std::sort(found.begin(), found.end());  // join in the order of ids, whatever the cells
         for (std::int64_t j : found)
             if (state_[static_cast<std::size_t>(j)] == GrainState::free) {
                 join_stepper(j, k);
@@ -376,9 +396,16 @@ void FastRun::release_free_grains_after_step() {
 
 }  // namespace
 
+FastEngine::FastEngine(FastEngineTuning tuning) : tuning_(tuning) {
+    if (!(tuning_.lateral_edge_diameters >= 1.0) || !(tuning_.axial_edge_diameters >= 1.0))
+        throw std::invalid_argument("fast engine: cell edges must be at least one grain diameter");
+}
+
 RunStats FastEngine::run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
                          ProgressSink* progress) {
-    FastRun run(c, supply, observer, progress);
+    if (supply.total() >= (std::int64_t{1} << 29))  // the event queue packs two grain ids into 58 bits
+        throw std::invalid_argument("fast engine: at most 2^29 grains per run");
+    FastRun run(c, tuning_, supply, observer, progress);
     return run.run();
 }
 

@@ -14,16 +14,39 @@
 // free flight and the leapfrog coincide, so every contact is resolved exactly
 // as the reference engine resolves it; only the steps where nothing touches
 // are skipped.
+//
+// The free grains are filed in cells that drift with the streams (see
+// FallingFrameGrid); cell shape and drift change only the cost, never the
+// result, which the tests check by running with deliberately poor choices.
+#include <optional>
+
+#include "dedstream/core/vec3.hpp"
 #include "dedstream/engines/engine.hpp"
 
 namespace dedstream::engines {
 
+struct FastEngineTuning {
+    // Cell edges in grain diameters, across the nozzle axis (x, y) and along
+    // it (z). Each must be at least 1 (a cell edge no shorter than the contact
+    // distance). Defaults measured in bench/engine_compare: in the drifting
+    // frame grains move mostly sideways, so wide, flat cells cross least.
+    double lateral_edge_diameters = 8.0;
+    double axial_edge_diameters = 4.0;
+    // The cells' velocity through the falling frame; unset: the streams'
+    // common velocity (their axial part, for a grain entering halfway).
+    std::optional<Vec3> drift_m_s;
+};
+
 class FastEngine final : public Engine {
 public:
+    explicit FastEngine(FastEngineTuning tuning = {});
     std::string name() const override { return "fast"; }
     using Engine::run;
     RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
                  ProgressSink* progress) override;
+
+private:
+    FastEngineTuning tuning_;
 };
 
 }  // namespace dedstream::engines

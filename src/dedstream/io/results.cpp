@@ -108,7 +108,7 @@ void write_inflow_csv(std::ostream& out, const model::Case& c) {
                            g->position.y, g->position.z, g->velocity.x, g->velocity.y, g->velocity.z, g->radius_m);
 }
 
-std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path) {
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, double case_radius_m) {
     std::ifstream f(path);
     if (!f) throw CaseError(fmt::format("cannot read inflow file {}: no such file", path.string()));
     const std::vector<std::string> columns = {"grain", "time_s", "outlet", "x_m", "y_m", "z_m",
@@ -151,6 +151,11 @@ std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& pa
                                         path.string(), number, g.time_s));
         if (!(g.radius_m > 0))
             throw CaseError(fmt::format("{}:{}: invalid radius_m {} (allowed: > 0)", path.string(), number, g.radius_m));
+        if (std::abs(g.radius_m - case_radius_m) > 1e-9 * case_radius_m)
+            throw CaseError(fmt::format("{}:{}: radius_m {} differs from the case's powder.radius_um = {} (allowed: "
+                                        "the case's radius, {} m; the model is monodisperse, set powder.radius_um)",
+                                        path.string(), number, short_number(g.radius_m),
+                                        short_number(case_radius_m / units::um), short_number(case_radius_m)));
         grains.push_back(g);
     }
     if (grains.empty()) throw CaseError(fmt::format("{}: no grains", path.string()));

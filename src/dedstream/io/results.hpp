@@ -24,8 +24,9 @@ void write_inflow_csv(std::ostream& out, const model::Case& c);
 
 // Reads an inflow table written by write_inflow_csv (or by hand / another
 // code): one grain per row, numbered 0..n-1 in order of entry time. Errors
-// name the file, the line and the column.
-std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path);
+// name the file, the line and the column. The model is monodisperse: every
+// radius must be the case's, `case_radius_m` (within 1e-9 relative).
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, double case_radius_m);
 
 // Writes DIR/case.toml, DIR/contacts.csv and, last, DIR/summary.json. Each file
 // is written to a temporary name and renamed, so a directory with a
