@@ -7,6 +7,7 @@
 // wall time, grain-steps, speed-up and the collided fractions of both.
 // Part 2 runs the default case with the fast engine for G = 1e3 .. M and
 // prints wall time per grain and the process's peak resident memory.
+// Part 3 runs the densest case with other cell shapes and drifts.
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/engines/fast_engine.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
 
@@ -37,9 +39,10 @@ model::Case make_case(const Point& p, std::int64_t grains, model::EngineKind eng
     return c;
 }
 
-RunResult run(const model::Case& c) {
+RunResult run(const model::Case& c, engines::Engine* engine = nullptr) {
     RunOptions o;
     o.keep_contacts = false;
+    o.engine = engine;
     return run_case(c, o);
 }
 
@@ -96,6 +99,32 @@ int main(int argc, char** argv) {
                     1e6 * r.wall_seconds / static_cast<double>(g),
                     static_cast<double>(r.stats.events) / static_cast<double>(g), r.standoffs[0].fraction,
                     r.standoffs[1].fraction, peak_rss_mib());
+        std::fflush(stdout);
+    }
+
+    // Part 3: why the fast engine's cells are what they are. Results are the
+    // same for every row (a test checks it); only the cost changes.
+    std::printf("\nPart 3: fast engine cell shape and drift (densest case, %lld grains)\n",
+                static_cast<long long>(grains));
+    std::printf("%-40s %10s %14s %10s %10s\n", "cells (edges in grain diameters)", "wall s", "events/grain", "f13",
+                "f20");
+    struct Tuning {
+        const char* label;
+        engines::FastEngineTuning tuning;
+    };
+    const std::vector<Tuning> tunings = {
+        {"8 x 8 x 4, drifting (default)", {}},
+        {"4 x 4 x 4, drifting", {.lateral_edge_diameters = 4, .axial_edge_diameters = 4}},
+        {"16 x 16 x 2, drifting", {.lateral_edge_diameters = 16, .axial_edge_diameters = 2}},
+        {"4 x 4 x 16, at rest in the falling frame",
+         {.lateral_edge_diameters = 4, .axial_edge_diameters = 16, .drift_m_s = Vec3{}}},
+    };
+    for (const Tuning& t : tunings) {
+        engines::FastEngine engine(t.tuning);
+        const RunResult r = run(make_case(points[0], grains, model::EngineKind::fast), &engine);
+        std::printf("%-40s %10.3f %14.1f %10.4f %10.4f\n", t.label, r.wall_seconds,
+                    static_cast<double>(r.stats.events) / static_cast<double>(grains), r.standoffs[0].fraction,
+                    r.standoffs[1].fraction);
         std::fflush(stdout);
     }
     return 0;
