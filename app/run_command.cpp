@@ -1,4 +1,5 @@
 // dedstream run [CASE.toml] [--set KEY=VALUE]... [--out DIR] [--json] [--quiet]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -55,8 +56,14 @@ void print_human_summary(const RunResult& r) {
         fmt::print("  contacts: {}, mean rebound angle {:.2f} deg\n", r.contacts, r.mean_rebound_deg);
     else
         fmt::print("  contacts: 0\n");
-    fmt::print("  simulated {:.3f} ms in {:.2f} s ({} steps, {:.3g} grain-steps/s)\n", r.stats.simulated_s * 1e3,
-               r.wall_seconds, r.stats.steps, r.wall_seconds > 0 ? r.stats.grain_steps / r.wall_seconds : 0.0);
+    if (r.stats.events > 0)  // event-driven: steps only inside contacts, so count events
+        fmt::print("  simulated {:.3f} ms in {:.2f} s ({} events, {:.3g} per grain; {} steps inside contacts)\n",
+                   r.stats.simulated_s * 1e3, r.wall_seconds, r.stats.events,
+                   static_cast<double>(r.stats.events) / static_cast<double>(std::max<std::int64_t>(r.case_.powder.grains, 1)),
+                   r.stats.steps);
+    else
+        fmt::print("  simulated {:.3f} ms in {:.2f} s ({} steps, {:.3g} grain-steps/s)\n", r.stats.simulated_s * 1e3,
+                   r.wall_seconds, r.stats.steps, r.wall_seconds > 0 ? r.stats.grain_steps / r.wall_seconds : 0.0);
 }
 
 int run(const RunArgs& args) {
@@ -67,17 +74,20 @@ int run(const RunArgs& args) {
     ProgressBar bar(!args.quiet);
     RunOptions options;
     std::unique_ptr<inflow::ListedSupply> listed;
+    std::vector<inflow::InflowGrain> replayed;
     if (!args.inflow_file.empty()) {
         // Replay a recorded inflow: the grains, their entry times and states come
         // from the file; the case still gives material, domain and engine.
-        listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file, c.powder.radius_m));
+        replayed = io::read_inflow_csv(args.inflow_file, c);
+        listed = std::make_unique<inflow::ListedSupply>(replayed);
         options.supply = listed.get();
     }
     options.progress = &bar;
     options.keep_contacts = !args.out_dir.empty();  // only contacts.csv needs every record
     RunResult r = run_case(c, options);
 
-    if (!args.out_dir.empty()) io::write_run_directory(args.out_dir, r, args.write_inflow);
+    if (!args.out_dir.empty())
+        io::write_run_directory(args.out_dir, r, args.write_inflow, listed ? &replayed : nullptr);
     if (args.json)
         std::cout << io::summary_json(r).dump() << std::endl;
     else

@@ -302,6 +302,17 @@ TEST(FastEngine, CellShapeAndDriftChangeTheCostButNotTheResult) {
     }
 }
 
+// A grain that enters exactly on the bottom face, heading out, leaves at once
+// in both engines (the fast engine once looped for ever on it).
+TEST(FastEngine, AGrainOnTheBottomFaceLeavesAtOnce) {
+    const model::Case c = stream_case(1, model::EngineKind::fast);
+    for (auto engine : {model::EngineKind::fast, model::EngineKind::reference}) {
+        const RunResult r = run_listed(engine, {grain(0, {0, 0, c.domain.depth_m}, {0, 0, 1.0})});
+        EXPECT_EQ(r.stats.grains_left, 1);
+        EXPECT_LE(r.stats.simulated_s, 2 * engines::time_step_s(c));
+    }
+}
+
 TEST(FastEngine, RefusesCellsSmallerThanAGrain) {
     EXPECT_THROW(engines::FastEngine({.lateral_edge_diameters = 0.9}), std::invalid_argument);
     EXPECT_THROW(engines::FastEngine({.axial_edge_diameters = 0.0}), std::invalid_argument);

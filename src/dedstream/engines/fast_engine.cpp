@@ -208,11 +208,15 @@ void FastRun::make_free(std::int64_t g, double t_anchor, const Vec3& x, const Ve
     std::int64_t k_exit = first_step;
     if (box_.contains(x_now)) {
         const double tau = time_to_exit(x_now, flight_[i].velocity(t_now, gravity_), gravity_, box_);
-        k_exit = std::isfinite(tau) ? first_step_after(t_now + tau, dt_) : std::numeric_limits<std::int64_t>::max() / 2;
-        // Agree with the stepper's test of the same positions.
-        while (k_exit > first_step && !box_.contains(flight_[i].position(step_time(k_exit - 1, dt_), gravity_)))
-            --k_exit;
-        while (box_.contains(flight_[i].position(step_time(k_exit, dt_), gravity_))) ++k_exit;
+        if (std::isfinite(tau)) {
+            k_exit = first_step_after(t_now + tau, dt_);
+            // Agree with the stepper's test of the same positions (a step or two of round-off).
+            while (k_exit > first_step && !box_.contains(flight_[i].position(step_time(k_exit - 1, dt_), gravity_)))
+                --k_exit;
+            while (box_.contains(flight_[i].position(step_time(k_exit, dt_), gravity_))) ++k_exit;
+        } else {
+            k_exit = std::numeric_limits<std::int64_t>::max() / 2;  // never leaves (no gravity, at rest)
+        }
     }
     exit_step_[i] = k_exit;
     queue_.push(make_event(EventKind::exit, step_time(k_exit, dt_), g, -1, counter_[i]));

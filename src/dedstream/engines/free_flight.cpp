@@ -17,8 +17,12 @@ double linear_exit(double x, double v, double lo, double hi) {
     return never;
 }
 
-// First tau > 0 with z + v tau + a tau^2 / 2 reaching lo or hi (a >= 0 along +z).
+// First tau >= 0 after which z + v tau + a tau^2 / 2 is beyond lo or hi (a >= 0
+// along +z). On a face and heading out (by velocity, or at rest by
+// acceleration) that is now.
 double quadratic_exit(double z, double v, double a, double lo, double hi) {
+    if (z >= hi && (v > 0.0 || (v == 0.0 && a > 0.0))) return 0.0;
+    if (z <= lo && (v < 0.0 || (v == 0.0 && a < 0.0))) return 0.0;
     auto first_root = [&](double wall) {
         // a/2 tau^2 + v tau + (z - wall) = 0, smallest positive root.
         const double c = z - wall;

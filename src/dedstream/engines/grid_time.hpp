@@ -13,7 +13,7 @@ inline double step_time(std::int64_t k, double dt) { return static_cast<double>(
 inline std::int64_t first_step_at_or_after(double t, double dt) {
     auto k = static_cast<std::int64_t>(std::ceil(t / dt));
     while (step_time(k, dt) < t) ++k;
-    while (k > 0 && step_time(k - 1, dt) >= t) --k;
+    while (step_time(k - 1, dt) >= t) --k;
     return k;
 }
 

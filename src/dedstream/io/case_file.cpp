@@ -1,6 +1,7 @@
 #include "dedstream/io/case_file.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <set>
@@ -82,7 +83,7 @@ struct KeySpec {
 };
 
 std::string q(const std::string& s) { return "\"" + s + "\""; }
-std::string num(double x) { return short_number(x); }
+std::string num(double x) { return exact_number(x); }
 
 const std::vector<KeySpec>& key_table() {
     using model::Case;
@@ -106,17 +107,17 @@ const std::vector<KeySpec>& key_table() {
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.nozzle.radial_offset_m = positive(key, v, allowed) * units::mm;
          },
-         [](const Case& c) { return num(c.nozzle.radial_offset_m / units::mm); }},
+         [](const Case& c) { return exact_number(c.nozzle.radial_offset_m, units::mm); }},
         {"nozzle.outlet_diameter_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.nozzle.outlet_diameter_m = positive(key, v, allowed) * units::mm;
          },
-         [](const Case& c) { return num(c.nozzle.outlet_diameter_m / units::mm); }},
+         [](const Case& c) { return exact_number(c.nozzle.outlet_diameter_m, units::mm); }},
         {"nozzle.inclination_deg", "a number of degrees, 0 <= value < 90",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.nozzle.inclination_rad = number_in(key, v, allowed, 0.0, 90.0, false, true) * units::deg;
          },
-         [](const Case& c) { return num(c.nozzle.inclination_rad / units::deg); }},
+         [](const Case& c) { return exact_number(c.nozzle.inclination_rad, units::deg); }},
         // [powder]
         {"powder.material", "\"inconel718\" (E 208 GPa, nu 0.294, rho 8170 kg/m3, mu 0.3)",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
@@ -133,7 +134,7 @@ const std::vector<KeySpec>& key_table() {
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.powder.youngs_modulus_pa = positive(key, v, allowed) * units::gpa;
          },
-         [](const Case& c) { return num(c.powder.youngs_modulus_pa / units::gpa); }},
+         [](const Case& c) { return exact_number(c.powder.youngs_modulus_pa, units::gpa); }},
         {"powder.poisson_ratio", "a number, 0 <= value <= 0.5 (also K_S/K_N)",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.powder.poisson_ratio = number_in(key, v, allowed, 0.0, 0.5, false, false);
@@ -153,7 +154,7 @@ const std::vector<KeySpec>& key_table() {
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.powder.radius_m = positive(key, v, allowed) * units::um;
          },
-         [](const Case& c) { return num(c.powder.radius_m / units::um); }},
+         [](const Case& c) { return exact_number(c.powder.radius_m, units::um); }},
         {"powder.grains", "an integer from 1 to 100000000",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              const auto n = as_integer(key, v, allowed);
@@ -166,12 +167,12 @@ const std::vector<KeySpec>& key_table() {
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.process.carrier_gas_m3_s = positive(key, v, allowed) * units::litre_per_min;
          },
-         [](const Case& c) { return num(c.process.carrier_gas_m3_s / units::litre_per_min); }},
+         [](const Case& c) { return exact_number(c.process.carrier_gas_m3_s, units::litre_per_min); }},
         {"process.deposition_rate_g_min", "a number of g/min > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.process.deposition_rate_kg_s = positive(key, v, allowed) * units::gram_per_min;
          },
-         [](const Case& c) { return num(c.process.deposition_rate_kg_s / units::gram_per_min); }},
+         [](const Case& c) { return exact_number(c.process.deposition_rate_kg_s, units::gram_per_min); }},
         {"process.dispersion", "\"none\" (0 deg), \"medium\" (5 deg), \"strong\" (10 deg), or a half-angle in degrees, 0 <= value < 90",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              if (auto s = v.as_string()) {
@@ -185,7 +186,7 @@ const std::vector<KeySpec>& key_table() {
              }
          },
          [](const Case& c) {
-             return c.process.dispersion_name.empty() ? num(c.process.dispersion_rad / units::deg)
+             return c.process.dispersion_name.empty() ? exact_number(c.process.dispersion_rad, units::deg)
                                                       : q(c.process.dispersion_name);
          }},
         {"process.speed_model", "\"size-independent\" or \"size-dependent\" (paper Fig. 3)",
@@ -215,12 +216,12 @@ const std::vector<KeySpec>& key_table() {
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.domain.half_width_m = positive(key, v, allowed) * units::mm;
          },
-         [](const Case& c) { return num(c.domain.half_width_m / units::mm); }},
+         [](const Case& c) { return exact_number(c.domain.half_width_m, units::mm); }},
         {"domain.depth_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.domain.depth_m = positive(key, v, allowed) * units::mm;
          },
-         [](const Case& c) { return num(c.domain.depth_m / units::mm); }},
+         [](const Case& c) { return exact_number(c.domain.depth_m, units::mm); }},
         {"domain.standoffs_mm", "a non-empty list of distinct numbers of mm, each > 0 and <= domain.depth_mm",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              const toml::array* list = v.as_array();
@@ -238,7 +239,7 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) {
              std::string s = "[";
              for (std::size_t i = 0; i < c.domain.standoffs_m.size(); ++i)
-                 s += (i ? ", " : "") + num(c.domain.standoffs_m[i] / units::mm);
+                 s += (i ? ", " : "") + exact_number(c.domain.standoffs_m[i], units::mm);
              return s + "]";
          }},
         // [run]
@@ -344,6 +345,17 @@ std::string short_number(double value) {
     // Twelve significant digits hide the round-off of unit conversions
     // (13e-3 m / 1e-3 = 12.999999999999998 mm is "13").
     return fmt::format("{:.12g}", value);
+}
+
+std::string exact_number(double value_si, double unit) {
+    if (!std::isfinite(value_si)) return fmt::format("{}", value_si);
+    for (int digits = 1; digits <= 17; ++digits) {
+        // Round to `digits` significant digits, then write that number in its
+        // shortest form (20, not 2e+01).
+        const double rounded = std::strtod(fmt::format("{:.{}g}", value_si / unit, digits).c_str(), nullptr);
+        if (rounded * unit == value_si) return fmt::format("{}", rounded);
+    }
+    return fmt::format("{}", value_si / unit);  // no decimal reads back exactly: the nearest
 }
 
 toml::table parse_case_text(std::string_view text, std::string_view source_name) {

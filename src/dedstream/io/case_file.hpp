@@ -43,7 +43,14 @@ std::string case_to_toml(const model::Case& c);
 
 std::vector<KeyDoc> documented_keys();
 
-// Short text of a number: 13 -> "13", 16.5 -> "16.5" (used for stand-off names).
+// Short text of a number for people: 13 -> "13", 16.5 -> "16.5"; twelve
+// significant digits, so that unit round-off does not show. Not exact.
 std::string short_number(double value);
+
+// The shortest decimal x, in `unit`s, that reads back exactly: x * unit ==
+// value_si bit for bit, as the case reader converts it (13 mm for 0.013 m;
+// 13.0000000000001 mm stays that). For case.toml and stand-off names, where
+// a rounded number would be another case.
+std::string exact_number(double value_si, double unit = 1.0);
 
 }  // namespace dedstream::io

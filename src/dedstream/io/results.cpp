@@ -59,7 +59,7 @@ nlohmann::ordered_json summary_json(const RunResult& r) {
     nlohmann::ordered_json collided = nlohmann::ordered_json::object();
     nlohmann::ordered_json error = nlohmann::ordered_json::object();
     for (const auto& s : r.standoffs) {
-        const std::string key = short_number(s.standoff_m / units::mm);
+        const std::string key = exact_number(s.standoff_m, units::mm);  // distinct stand-offs, distinct keys
         fraction[key] = s.fraction;
         collided[key] = s.collided_grains;
         error[key] = s.standard_error;
@@ -100,15 +100,28 @@ void write_contacts_csv(std::ostream& out, const std::vector<observe::ContactRec
                            c.sliding ? 1 : 0, c.ended_by_exit ? 1 : 0);
 }
 
+namespace {
+constexpr const char* inflow_header = "grain,time_s,outlet,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,radius_m\n";
+
+void write_inflow_row(std::ostream& out, const inflow::InflowGrain& g) {
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", g.id, g.time_s, g.outlet, g.position.x, g.position.y,
+                       g.position.z, g.velocity.x, g.velocity.y, g.velocity.z, g.radius_m);
+}
+}  // namespace
+
 void write_inflow_csv(std::ostream& out, const model::Case& c) {
-    out << "grain,time_s,outlet,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,radius_m\n";
+    out << inflow_header;
     inflow::InflowSource source(c);
-    while (auto g = source.next())
-        out << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", g->id, g->time_s, g->outlet, g->position.x,
-                           g->position.y, g->position.z, g->velocity.x, g->velocity.y, g->velocity.z, g->radius_m);
+    while (auto g = source.next()) write_inflow_row(out, *g);
 }
 
-std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, double case_radius_m) {
+void write_inflow_csv(std::ostream& out, const std::vector<inflow::InflowGrain>& grains) {
+    out << inflow_header;
+    for (const auto& g : grains) write_inflow_row(out, g);
+}
+
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, const model::Case& c) {
+    const double case_radius_m = c.powder.radius_m;
     std::ifstream f(path);
     if (!f) throw CaseError(fmt::format("cannot read inflow file {}: no such file", path.string()));
     const std::vector<std::string> columns = {"grain", "time_s", "outlet", "x_m", "y_m", "z_m",
@@ -136,6 +149,18 @@ std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& pa
                 throw CaseError(fmt::format("{}:{}: invalid {} '{}' (allowed: a finite number)", path.string(),
                                             number, columns[k], cell));
         }
+        if (std::getline(row, cell, ','))
+            throw CaseError(fmt::format("{}:{}: more than the header's {} columns (allowed: exactly {})",
+                                        path.string(), number, columns.size(), columns.size()));
+        // grain and outlet are whole numbers in range (checked before any cast)
+        if (!(v[0] >= 0 && v[0] < 9.0e15 && v[0] == std::floor(v[0])))
+            throw CaseError(fmt::format("{}:{}: invalid grain {} (allowed: a whole number 0, 1, 2, ...)",
+                                        path.string(), number, short_number(v[0])));
+        if (!(v[2] >= 0 && v[2] < c.nozzle.outlets && v[2] == std::floor(v[2])))
+            throw CaseError(fmt::format("{}:{}: invalid outlet {} (allowed: a whole number from 0 to {}, "
+                                        "nozzle.outlets = {})",
+                                        path.string(), number, short_number(v[2]), c.nozzle.outlets - 1,
+                                        c.nozzle.outlets));
         inflow::InflowGrain g;
         g.id = static_cast<std::int64_t>(v[0]);
         g.time_s = v[1];
@@ -164,17 +189,24 @@ std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& pa
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
     const std::filesystem::path tmp = path.string() + ".partial";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw std::runtime_error("cannot write " + tmp.string());
-        f << text;
-        f.flush();
-        if (!f) throw std::runtime_error("failed writing " + tmp.string());
+    try {
+        {
+            std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+            if (!f) throw std::runtime_error("cannot write " + tmp.string());
+            f << text;
+            f.flush();
+            if (!f) throw std::runtime_error("failed writing " + tmp.string());
+        }
+        std::filesystem::rename(tmp, path);
+    } catch (...) {
+        std::error_code ignored;  // leave no half-written file behind
+        std::filesystem::remove(tmp, ignored);
+        throw;
     }
-    std::filesystem::rename(tmp, path);
 }
 
-void write_run_directory(const std::filesystem::path& dir, const RunResult& r, bool with_inflow) {
+void write_run_directory(const std::filesystem::path& dir, const RunResult& r, bool with_inflow,
+                         const std::vector<inflow::InflowGrain>* replayed_inflow) {
     std::filesystem::create_directories(dir);
     std::filesystem::remove(dir / "summary.json");  // the marker of a complete directory goes last
     write_file_atomically(dir / "case.toml", case_to_toml(r.case_));
@@ -183,8 +215,13 @@ void write_run_directory(const std::filesystem::path& dir, const RunResult& r, b
     write_file_atomically(dir / "contacts.csv", contacts.str());
     if (with_inflow) {
         std::ostringstream inflow;
-        write_inflow_csv(inflow, r.case_);
+        if (replayed_inflow)
+            write_inflow_csv(inflow, *replayed_inflow);
+        else
+            write_inflow_csv(inflow, r.case_);
         write_file_atomically(dir / "inflow.csv", inflow.str());
+    } else {
+        std::filesystem::remove(dir / "inflow.csv");  // an older run's inflow would not be this run's
     }
     write_file_atomically(dir / "summary.json", summary_json(r).dump(2) + "\n");
 }

@@ -21,17 +21,24 @@ void write_contacts_csv(std::ostream& out, const std::vector<observe::ContactRec
 // Every grain the case's inflow emits, as `grain,time_s,outlet,x_m,...` (the
 // engine-independent schedule, before any redraw an engine might need).
 void write_inflow_csv(std::ostream& out, const model::Case& c);
+// A given list of grains (a replayed inflow), in the same format.
+void write_inflow_csv(std::ostream& out, const std::vector<inflow::InflowGrain>& grains);
 
 // Reads an inflow table written by write_inflow_csv (or by hand / another
 // code): one grain per row, numbered 0..n-1 in order of entry time. Errors
-// name the file, the line and the column. The model is monodisperse: every
-// radius must be the case's, `case_radius_m` (within 1e-9 relative).
-std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, double case_radius_m);
+// name the file, the line and the column. Rows have exactly the header's
+// columns; grain and outlet are whole numbers, the outlet one of the case's;
+// the model is monodisperse: every radius must be the case's (within 1e-9
+// relative).
+std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& path, const model::Case& c);
 
-// Writes DIR/case.toml, DIR/contacts.csv and, last, DIR/summary.json. Each file
-// is written to a temporary name and renamed, so a directory with a
-// summary.json is always complete.
-void write_run_directory(const std::filesystem::path& dir, const RunResult& r, bool with_inflow);
+// Writes DIR/case.toml, DIR/contacts.csv, DIR/inflow.csv if asked (the
+// replayed grains if given, else the case's own inflow; without it an older
+// inflow.csv is removed) and, last, DIR/summary.json. Each file is written to
+// a temporary name and renamed, so a directory with a summary.json is always
+// complete and all of one run.
+void write_run_directory(const std::filesystem::path& dir, const RunResult& r, bool with_inflow,
+                         const std::vector<inflow::InflowGrain>* replayed_inflow = nullptr);
 
 // Writes `text` to `path` atomically (temporary file + rename).
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);

@@ -1,10 +1,13 @@
 #pragma once
 // Plain descriptions of a simulation case, in SI units. `model` knows nothing
 // about files: io/case_file turns TOML into a Case (and validates it), and
-// presets.hpp holds the paper's nozzle and material.
+// presets.hpp holds the paper's nozzle and material. Defaults are written as
+// value * unit, exactly as the case reader converts a case file's numbers.
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "dedstream/core/constants.hpp"
 
 namespace dedstream::model {
 
@@ -13,19 +16,19 @@ namespace dedstream::model {
 struct Nozzle {
     std::string preset = "coax12v5";
     int outlets = 4;
-    double radial_offset_m = 4.54e-3;     // R: outlet centres from the head axis
-    double outlet_diameter_m = 1.5e-3;    // d
-    double inclination_rad = 0.33597588;  // theta = 19.25 deg
+    double radial_offset_m = 4.54 * units::mm;    // R: outlet centres from the head axis
+    double outlet_diameter_m = 1.5 * units::mm;    // d
+    double inclination_rad = 19.25 * units::deg;  // theta = 19.25 deg
 };
 
 // Grain material and size (SPEC §3). Monodisperse: one radius per run.
 struct Powder {
     std::string material = "inconel718";
-    double youngs_modulus_pa = 208e9;
+    double youngs_modulus_pa = 208.0 * units::gpa;
     double poisson_ratio = 0.294;  // also K_S/K_N (FrictPhys)
     double density_kg_m3 = 8170.0;
     double friction_coefficient = 0.3;
-    double radius_m = 15e-6;
+    double radius_m = 15.0 * units::um;
     std::int64_t grains = 10000;
 };
 
@@ -33,18 +36,20 @@ enum class SpeedModel { size_independent, size_dependent };
 enum class InsertionTiming { regular, poisson };
 
 struct Process {
-    double carrier_gas_m3_s = 4.0e-3 / 60.0;     // phi_g, total over all outlets
-    double deposition_rate_kg_s = 50e-3 / 60.0;  // m_dot, total over all outlets
-    double dispersion_rad = 5.0 * 3.14159265358979323846 / 180.0;  // psi_max
+    double carrier_gas_m3_s = 4.0 * units::litre_per_min;        // phi_g, total over all outlets
+    double deposition_rate_kg_s = 50.0 * units::gram_per_min;  // m_dot, total over all outlets
+    double dispersion_rad = 5.0 * units::deg;  // psi_max
     std::string dispersion_name = "medium";  // "none", "medium", "strong" or "" for a custom angle
     SpeedModel speed_model = SpeedModel::size_independent;
     InsertionTiming insertion = InsertionTiming::regular;
 };
 
 struct Domain {
-    double half_width_m = 10e-3;  // |x|, |y| <= half width
-    double depth_m = 20e-3;       // 0 <= z <= depth
-    std::vector<double> standoffs_m = {13e-3, 20e-3};
+    double half_width_m = 10.0 * units::mm;  // |x|, |y| <= half width
+    double depth_m = 20.0 * units::mm;       // 0 <= z <= depth
+    // Written as the case reader converts them, so that case.toml reads back
+    // bit for bit (13e-3 and 13 * 1e-3 differ in the last bit).
+    std::vector<double> standoffs_m = {13.0 * units::mm, 20.0 * units::mm};
 };
 
 enum class EngineKind { reference, fast };

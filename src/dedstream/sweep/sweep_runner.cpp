@@ -128,7 +128,7 @@ void write_results_csv(const std::vector<SweepPoint>& points, const std::filesys
         if (p.case_.domain.standoffs_m != standoffs)
             throw std::runtime_error("all points of a sweep must share domain.standoffs_mm to fill one table");
     std::vector<std::string> names;
-    for (double s : standoffs) names.push_back(io::short_number(s / units::mm));
+    for (double s : standoffs) names.push_back(io::exact_number(s, units::mm));  // as summary.json names them
 
     std::ostringstream csv;
     for (const auto& [k, v] : points.front().values) csv << k << ",";

@@ -1,0 +1,208 @@
+#include "dedstream/engines/falling_frame_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "dedstream/core/random.hpp"
+
+using namespace dedstream;
+using namespace dedstream::engines;
+
+namespace {
+
+const Vec3 edge = Vec3{8, 8, 4} * 30e-6;  // anisotropic: flat cells, as the fast engine uses
+const Vec3 drift{0.3, -0.2, 9.4};         // a stream-like drift
+constexpr double t0 = 1.3e-3;             // the time of every insertion and query
+constexpr std::size_t tiny_hint = 16;     // clamped to the minimum table: many cells per bucket
+
+std::int64_t cheb(const Cell& a, const Cell& b) {
+    return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+}
+
+// The visits, sorted; fails the test if a grain is visited twice.
+template <typename Query>
+std::vector<std::int64_t> visits(Query&& query) {
+    std::vector<std::int64_t> out;
+    query([&](std::int64_t g) { out.push_back(g); });
+    std::sort(out.begin(), out.end());
+    EXPECT_TRUE(std::adjacent_find(out.begin(), out.end()) == out.end()) << "a grain visited twice";
+    return out;
+}
+
+// Grains at rest in the falling frame, filed in the cells they occupy at t0.
+struct Population {
+    FallingFrameGrid grid{edge, drift, tiny_hint, 3000};
+    std::vector<Vec3> X;
+    std::vector<Cell> cells;
+
+    Population() {
+        RandomGenerator rng(21, RandomStream::grain_placement);
+        // 16 x 16 x 32 cells around the origin of the drifting cells (negative indices included):
+        // 3000 grains in ~2300 occupied cells > 1024 buckets, so buckets are shared.
+        for (std::int64_t g = 0; g < 3000; ++g) {
+            const Vec3 Y{rng.uniform(-8, 8) * edge.x, rng.uniform(-8, 8) * edge.y, rng.uniform(-16, 16) * edge.z};
+            X.push_back(Y + drift * t0);
+            cells.push_back(grid.cell_of(X.back(), t0));
+            grid.insert(g, cells.back());
+        }
+    }
+    template <typename Keep>
+    std::vector<std::int64_t> where(Keep&& keep) const {
+        std::vector<std::int64_t> out;
+        for (std::int64_t g = 0; g < static_cast<std::int64_t>(cells.size()); ++g)
+            if (keep(g)) out.push_back(g);
+        return out;
+    }
+};
+
+}  // namespace
+
+// Cells are boxes of Y = X - drift t: floor((X - drift t) / edge) per axis, flooring (not truncating) below zero.
+TEST(FallingFrameGrid, CellOfSubtractsTheDriftAndFloors) {
+    const FallingFrameGrid grid(edge, drift, tiny_hint, 1);
+    // By hand: Y = (-0.3, 0.2, -9.4) mm -> (-1.25, 0.83, -78.3) edges.
+    EXPECT_EQ(grid.cell_of({0, 0, 0}, 1e-3), (Cell{-2, 0, -79}));
+    EXPECT_EQ(grid.cell_of({-1e-9, 1e-9, 1e-9}, 0.0), (Cell{-1, 0, 0}));
+    RandomGenerator rng(22, RandomStream::grain_placement);
+    for (int n = 0; n < 10000; ++n) {
+        const Vec3 X{rng.uniform(-5e-3, 5e-3), rng.uniform(-5e-3, 5e-3), rng.uniform(-1e-3, 30e-3)};
+        const double t = rng.uniform(0.0, 3e-3);
+        const Cell c = grid.cell_of(X, t);
+        EXPECT_EQ(c[0], static_cast<std::int64_t>(std::floor((X.x - drift.x * t) / edge.x))) << n;
+        EXPECT_EQ(c[1], static_cast<std::int64_t>(std::floor((X.y - drift.y * t) / edge.y))) << n;
+        EXPECT_EQ(c[2], static_cast<std::int64_t>(std::floor((X.z - drift.z * t) / edge.z))) << n;
+    }
+}
+
+// for_each_near sees exactly the grains of the 27 cells around c, each once, despite shared hash buckets.
+TEST(FallingFrameGrid, ForEachNearVisitsExactlyTheGrainsOfThe27Cells) {
+    const Population pop;
+    RandomGenerator rng(23, RandomStream::grain_placement);
+    std::size_t seen = 0;
+    for (int n = 0; n < 400; ++n) {
+        // Half around occupied cells, half anywhere in (and just beyond) the populated block.
+        const Cell c = n % 2 == 0 ? pop.cells[rng.below(pop.cells.size())]
+                                  : Cell{static_cast<std::int64_t>(rng.below(20)) - 10,
+                                         static_cast<std::int64_t>(rng.below(20)) - 10,
+                                         static_cast<std::int64_t>(rng.below(36)) - 18};
+        const auto got = visits([&](auto f) { pop.grid.for_each_near(c, f); });
+        EXPECT_EQ(got, pop.where([&](std::int64_t g) { return cheb(pop.cells[g], c) <= 1; })) << n;
+        seen += got.size();
+    }
+    EXPECT_GT(seen, 2000u);  // the queries were not all empty
+}
+
+// for_each_within covers every grain within `reach` and is exactly the grains of the cells meeting the cube.
+TEST(FallingFrameGrid, ForEachWithinCoversTheReachAndOnlyCellsMeetingTheCube) {
+    const Population pop;
+    RandomGenerator rng(24, RandomStream::grain_placement);
+    const double smallest = std::min({edge.x, edge.y, edge.z});
+    std::size_t close = 0;
+    for (int n = 0; n < 2000; ++n) {
+        // Query points near grains, so the reach often holds some.
+        const Vec3 offset{rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        const Vec3 X = pop.X[rng.below(pop.X.size())] + offset * smallest;
+        const double reach = smallest * rng.uniform_open_zero();
+        const auto got = visits([&](auto f) { pop.grid.for_each_within(X, t0, reach, f); });
+        const auto within = pop.where([&](std::int64_t g) { return norm(pop.X[g] - X) <= reach; });
+        EXPECT_TRUE(std::includes(got.begin(), got.end(), within.begin(), within.end())) << n;
+        close += within.size();
+        // A cell [c e, (c+1) e) of Y meets [Y - r, Y + r] on every axis.
+        const Vec3 Y = X - drift * t0;
+        const auto meets = [&](std::int64_t g) {
+            const Cell& c = pop.cells[g];
+            const double y[3] = {Y.x, Y.y, Y.z}, e[3] = {edge.x, edge.y, edge.z};
+            for (int a = 0; a < 3; ++a)
+                if (!(c[a] * e[a] <= y[a] + reach && y[a] - reach < (c[a] + 1) * e[a])) return false;
+            return true;
+        };
+        EXPECT_EQ(got, pop.where(meets)) << n;
+    }
+    EXPECT_GT(close, 800u);  // the reach was not always empty
+}
+
+// The new slab after one cell along an axis is exactly what the new 27-cell stencil has and the old one had not.
+TEST(FallingFrameGrid, ForEachInNewSlabVisitsExactlyTheCellsThatBecameNeighbours) {
+    const Population pop;
+    RandomGenerator rng(25, RandomStream::grain_placement);
+    std::size_t seen = 0;
+    for (int n = 0; n < 600; ++n) {
+        const Cell to = pop.cells[rng.below(pop.cells.size())];
+        const int axis = static_cast<int>(rng.below(3)), direction = rng.below(2) == 0 ? -1 : 1;
+        Cell from = to;
+        from[static_cast<std::size_t>(axis)] -= direction;
+        const auto got = visits([&](auto f) { pop.grid.for_each_in_new_slab(to, axis, direction, f); });
+        EXPECT_EQ(got, pop.where([&](std::int64_t g) {
+                      return cheb(pop.cells[g], to) <= 1 && cheb(pop.cells[g], from) > 1;
+                  })) << n;
+        seen += got.size();
+    }
+    EXPECT_GT(seen, 1000u);
+}
+
+// After thousands of random one-cell moves, removals and re-insertions the grid holds what a plain model holds.
+TEST(FallingFrameGrid, StepCellAndRemoveKeepMembershipExact) {
+    constexpr std::int64_t N = 500;
+    FallingFrameGrid grid(edge, drift, tiny_hint, N);
+    std::vector<std::optional<Cell>> model(N);
+    RandomGenerator rng(26, RandomStream::grain_placement);
+    // A 4 x 4 x 4 block: ~8 grains per cell, so lists are long and removals hit heads, middles and tails.
+    auto random_cell = [&] {
+        return Cell{static_cast<std::int64_t>(rng.below(4)) - 2, static_cast<std::int64_t>(rng.below(4)) - 2,
+                    static_cast<std::int64_t>(rng.below(4)) - 2};
+    };
+    for (std::int64_t g = 0; g < N; ++g) {
+        model[g] = random_cell();
+        grid.insert(g, *model[g]);
+    }
+    auto check = [&](int round) {
+        std::set<Cell> cells;
+        std::size_t present = 0;
+        for (std::int64_t g = 0; g < N; ++g)
+            if (model[g]) {
+                ++present;
+                cells.insert(*model[g]);
+                ASSERT_EQ(grid.cell(g), *model[g]) << "round " << round << " grain " << g;
+            }
+        for (int k = 0; k < 20; ++k) cells.insert(random_cell());  // and some empty or refilled ones
+        std::size_t total = 0;
+        for (const Cell& c : cells) {
+            const auto got = visits([&](auto f) { grid.for_each_in(c, f); });
+            std::vector<std::int64_t> want;
+            for (std::int64_t g = 0; g < N; ++g)
+                if (model[g] && *model[g] == c) want.push_back(g);
+            ASSERT_EQ(got, want) << "round " << round;
+            total += got.size();
+        }
+        EXPECT_EQ(total, present) << "round " << round;  // no removed grain lingers anywhere
+        const Cell c = random_cell();
+        std::vector<std::int64_t> want;
+        for (std::int64_t g = 0; g < N; ++g)
+            if (model[g] && cheb(*model[g], c) <= 1) want.push_back(g);
+        ASSERT_EQ(visits([&](auto f) { grid.for_each_near(c, f); }), want) << "round " << round;
+    };
+    for (int round = 0; round < 20; ++round) {
+        for (int op = 0; op < 1000; ++op) {
+            const auto g = static_cast<std::int64_t>(rng.below(N));
+            const std::uint64_t kind = rng.below(10);
+            if (!model[g]) {  // absent: re-insert somewhere
+                model[g] = random_cell();
+                grid.insert(g, *model[g]);
+            } else if (kind < 8) {
+                const int axis = static_cast<int>(rng.below(3)), direction = rng.below(2) == 0 ? -1 : 1;
+                grid.step_cell(g, axis, direction);
+                (*model[g])[static_cast<std::size_t>(axis)] += direction;
+            } else {
+                grid.remove(g);
+                model[g].reset();
+            }
+        }
+        check(round);
+    }
+}
