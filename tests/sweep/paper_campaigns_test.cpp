@@ -1,0 +1,105 @@
+#include "dedstream/sweep/paper_campaigns.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "dedstream/core/constants.hpp"
+#include "dedstream/io/case_file.hpp"
+
+using namespace dedstream;
+
+namespace {
+
+toml::table base_with_grains(std::int64_t grains) {
+    toml::table t;
+    io::apply_override(t, "powder.grains=" + std::to_string(grains));
+    return t;
+}
+
+std::map<std::string, sweep::Campaign> campaigns(const std::vector<int>& figures) {
+    std::map<std::string, sweep::Campaign> out;
+    for (auto& c : sweep::paper_sweeps(base_with_grains(500), figures)) out.emplace(c.name, std::move(c));
+    return out;
+}
+
+// The distinct values a key takes over the points (as results.csv writes them).
+std::set<std::string> values_of(const std::vector<sweep::SweepPoint>& points, const std::string& key) {
+    std::set<std::string> out;
+    for (const auto& p : points)
+        for (const auto& [k, v] : p.values)
+            if (k == key) out.insert(v);
+    return out;
+}
+
+const std::set<std::string> radii = {"15", "25", "35", "45", "55", "65", "75"};
+const std::set<std::string> rates = {"10", "15", "20", "25", "30", "35", "40", "45", "50"};
+
+}  // namespace
+
+// SPEC §9: Fig. 4 is 4 fluxes x 7 radii x 9 rates = 252 runs, medium dispersion, size-independent.
+TEST(PaperCampaigns, Fig4IsTheFullGridOf252Runs) {
+    const auto points = sweep::expand(campaigns({4}).at("fig4").spec);
+    ASSERT_EQ(points.size(), 252u);
+    EXPECT_EQ(values_of(points, "process.carrier_gas_l_min"), (std::set<std::string>{"2", "4", "6", "8"}));
+    EXPECT_EQ(values_of(points, "powder.radius_um"), radii);
+    EXPECT_EQ(values_of(points, "process.deposition_rate_g_min"), rates);
+    std::set<std::uint64_t> seeds;
+    for (const auto& p : points) {
+        EXPECT_DOUBLE_EQ(p.case_.process.dispersion_rad, 5.0 * units::deg);
+        EXPECT_EQ(p.case_.process.speed_model, model::SpeedModel::size_independent);
+        EXPECT_EQ(p.case_.powder.grains, 500);  // the base reaches every point
+        seeds.insert(p.case_.run.seed);
+    }
+    EXPECT_EQ(seeds.size(), points.size());  // independent streams of grains
+}
+
+// Fig. 5: 4 L/min, medium, both speed models; Fig. 6: 4 L/min, size-independent, three dispersions.
+TEST(PaperCampaigns, Figs5And6HoldTheFluxAndVaryTheirOwnAxis) {
+    const auto all = campaigns({5, 6});
+    const auto fig5 = sweep::expand(all.at("fig5").spec);
+    const auto fig6 = sweep::expand(all.at("fig6").spec);
+    ASSERT_EQ(fig5.size(), 2u * 7 * 9);
+    ASSERT_EQ(fig6.size(), 3u * 7 * 9);
+    EXPECT_EQ(values_of(fig5, "process.speed_model"),
+              (std::set<std::string>{"size-independent", "size-dependent"}));
+    EXPECT_EQ(values_of(fig6, "process.dispersion"), (std::set<std::string>{"none", "medium", "strong"}));
+    EXPECT_EQ(values_of(fig6, "powder.radius_um"), radii);
+    for (const auto* points : {&fig5, &fig6})
+        for (const auto& p : *points) EXPECT_DOUBLE_EQ(p.case_.process.carrier_gas_m3_s, 4 * units::litre_per_min);
+    for (const auto& p : fig5) EXPECT_DOUBLE_EQ(p.case_.process.dispersion_rad, 5.0 * units::deg);
+    for (const auto& p : fig6) EXPECT_EQ(p.case_.process.speed_model, model::SpeedModel::size_independent);
+}
+
+// Only the figures asked for are built; Fig. 4 brings the sensitivity campaign, Fig. 8 the convergence one.
+TEST(PaperCampaigns, FiguresSelectTheirCampaigns) {
+    EXPECT_EQ(campaigns({5}).size(), 1u);
+    const auto with4 = campaigns({4});
+    EXPECT_TRUE(with4.count("fig4") && with4.count("sensitivity"));
+    EXPECT_EQ(sweep::expand(with4.at("sensitivity").spec).size(), 2u * 2 * 4 * 2 * 2);
+    const auto with8 = campaigns({8});
+    ASSERT_TRUE(with8.count("fig8_convergence"));
+    // Every f at one seed, so that only the step differs between them.
+    const auto conv = sweep::expand(with8.at("fig8_convergence").spec);
+    ASSERT_EQ(conv.size(), 3u * 5);
+    std::set<std::uint64_t> seeds;
+    for (const auto& p : conv) seeds.insert(p.case_.run.seed);
+    EXPECT_EQ(seeds.size(), 1u);
+}
+
+// Figs. 7 and 8: 4 L/min, 50 g/min, 15 um, size-independent, one run per dispersion.
+TEST(PaperCampaigns, DensityRunsAreTheThreeFig7Cases) {
+    const auto runs = sweep::density_runs(base_with_grains(500));
+    ASSERT_EQ(runs.size(), 3u);
+    const double want_deg[] = {0.0, 5.0, 10.0};
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const model::Case& c = runs[i].case_;
+        EXPECT_DOUBLE_EQ(c.process.dispersion_rad, want_deg[i] * units::deg) << runs[i].name;
+        EXPECT_DOUBLE_EQ(c.process.carrier_gas_m3_s, 4 * units::litre_per_min);
+        EXPECT_DOUBLE_EQ(c.process.deposition_rate_kg_s, 50 * units::gram_per_min);
+        EXPECT_DOUBLE_EQ(c.powder.radius_m, 15 * units::um);
+        EXPECT_EQ(c.powder.grains, 500);
+    }
+}
