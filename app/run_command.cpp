@@ -74,12 +74,10 @@ int run(const RunArgs& args) {
     ProgressBar bar(!args.quiet);
     RunOptions options;
     std::unique_ptr<inflow::ListedSupply> listed;
-    std::vector<inflow::InflowGrain> replayed;
     if (!args.inflow_file.empty()) {
         // Replay a recorded inflow: the grains, their entry times and states come
         // from the file; the case still gives material, domain and engine.
-        replayed = io::read_inflow_csv(args.inflow_file, c);
-        listed = std::make_unique<inflow::ListedSupply>(replayed);
+        listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file, c));
         options.supply = listed.get();
     }
     options.progress = &bar;
@@ -87,7 +85,7 @@ int run(const RunArgs& args) {
     RunResult r = run_case(c, options);
 
     if (!args.out_dir.empty())
-        io::write_run_directory(args.out_dir, r, args.write_inflow, listed ? &replayed : nullptr);
+        io::write_run_directory(args.out_dir, r, args.write_inflow, listed ? &listed->grains() : nullptr);
     if (args.json)
         std::cout << io::summary_json(r).dump() << std::endl;
     else

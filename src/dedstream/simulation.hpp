@@ -13,7 +13,9 @@ namespace dedstream {
 
 // Bumped whenever a change to the engines can change results, so that stored
 // sweep points from an older revision are run again instead of reused.
-inline constexpr int results_revision = 2;  // 2: the fast engine keeps spins through free flight
+// 2: the fast engine keeps spins through free flight; 3: simultaneous touches
+// taken in the order of grain ids, defaults exactly value * unit (one ulp).
+inline constexpr int results_revision = 3;
 
 struct StandoffResult {
     double standoff_m = 0.0;

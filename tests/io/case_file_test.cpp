@@ -109,6 +109,21 @@ TEST(CaseFile, RejectsOutOfRangeAndNonFiniteValues) {
     expect_rejected({"domain.standoffs_mm=[13, -2]"}, {"domain.standoffs_mm", "-2"});
 }
 
+// Limits hold for the SI value too: 1e300 GPa is infinite inside, 1e-320 um is zero.
+TEST(CaseFile, RejectsValuesThatOverflowOrVanishInSIUnits) {
+    expect_rejected({"powder.youngs_modulus_gpa=1e300"}, {"powder.youngs_modulus_gpa", "1e+300"});
+    expect_rejected({"powder.radius_um=1e-320"}, {"powder.radius_um"});
+    expect_rejected({"powder.density_kg_m3=1e-320"}, {"powder.density_kg_m3"});
+}
+
+// Negative zero is accepted where zero is, and case.toml keeps its sign ("-0" would be the integer 0).
+TEST(CaseFile, NegativeZeroReadsBackBitForBit) {
+    const model::Case a = with({"process.dispersion=-0.0"});
+    const model::Case b = build_case(parse_case_text(case_to_toml(a), "case.toml"));
+    EXPECT_TRUE(std::signbit(a.process.dispersion_rad));
+    EXPECT_TRUE(std::signbit(b.process.dispersion_rad));
+}
+
 TEST(CaseFile, RejectsInconsistentCombinations) {
     expect_rejected({"powder.radius_um=800"}, {"powder.radius_um", "800", "outlet radius", "750"});
     expect_rejected({"process.speed_model=size-dependent", "powder.radius_um=90"},

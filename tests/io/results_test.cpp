@@ -679,6 +679,8 @@ TEST(ResultsInflowCsv, TrailingCellsFractionalNumbersAndBadOutletsAreRefused) {
     TempDir dir("inflow");
     const auto extra = dir.write("extra.csv", inflow_header + "0,0,0,0,0,0,0,0,1,1.5e-05,junk\n");
     expect_inflow_refused(extra, 15e-6, {extra.string() + ":2:"});
+    const auto comma = dir.write("comma.csv", inflow_header + "0,0,0,0,0,0,0,0,1,1.5e-05,\n");
+    expect_inflow_refused(comma, 15e-6, {comma.string() + ":2:", "columns"});
     const auto frac = dir.write("frac.csv", inflow_header + "0.7,0,0,0,0,0,0,0,1,1.5e-05\n");
     expect_inflow_refused(frac, 15e-6, {frac.string() + ":2:", "grain"});
     const auto outlet = dir.write("outlet.csv", inflow_header + "0,0,2.9,0,0,0,0,0,1,1.5e-05\n");

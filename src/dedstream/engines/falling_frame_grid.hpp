@@ -4,6 +4,7 @@
 // any two free grains closer than a cell edge are always in neighbouring
 // cells. Buckets are hashed (the frame is unbounded) and each holds an
 // intrusive doubly linked list of grain ids, so moving a grain is O(1).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -61,7 +62,10 @@ public:
     // of X. Usually one cell, as a cell edge is several contact distances.
     template <typename Visit>
     void for_each_within(const Vec3& X, double t, double reach, Visit&& visit) const {
-        const Vec3 r{reach, reach, reach};
+        // Padded by far more than round-off in cell coordinates: a grain
+        // within an ulp of a wall may still be filed in the cell behind it.
+        const double padded = reach * (1.0 + 1e-9) + 1e-9 * std::min({edge_.x, edge_.y, edge_.z});
+        const Vec3 r{padded, padded, padded};
         const Cell lo = cell_of(X - r, t), hi = cell_of(X + r, t);
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
             for (std::int64_t y = lo[1]; y <= hi[1]; ++y)

@@ -113,6 +113,7 @@ private:
     std::vector<Vec3> spin_;  // kept through free flight: no torque acts between contacts
     std::vector<double> radius_;
     double max_radius_ = 0.0;  // of the grains inserted so far
+    double min_cell_edge_ = std::min({grid_.edge().x, grid_.edge().y, grid_.edge().z});
     std::vector<std::int64_t> exit_step_;
     std::optional<inflow::InflowGrain> pending_;
     std::int64_t scheduled_step_ = -1;  // the grid step a Step event is queued for
@@ -186,6 +187,12 @@ void FastRun::on_insert(const Event& e) {
     }
     radius_[static_cast<std::size_t>(g.id)] = g.radius_m;
     max_radius_ = std::max(max_radius_, g.radius_m);
+    // The cells were sized for the case's grains: two grains must not reach
+    // further than one cell edge (the neighbour invariant).
+    if (2.0 * max_radius_ > min_cell_edge_ * (1.0 + 1e-12))
+        throw std::invalid_argument("fast engine: grain " + std::to_string(g.id) + " of radius " +
+                                    std::to_string(g.radius_m) + " m is too large for cells sized for the case's " +
+                                    std::to_string(case_.powder.radius_m) + " m grains");
     observer_.on_grain_inserted(g.id, g.time_s, g.position, g.velocity);
     ++stats_.grains_inserted;
     make_free(g.id, g.time_s, g.position, g.velocity, step_of(e));
@@ -403,6 +410,9 @@ void FastRun::release_free_grains_after_step() {
 FastEngine::FastEngine(FastEngineTuning tuning) : tuning_(tuning) {
     if (!(tuning_.lateral_edge_diameters >= 1.0) || !(tuning_.axial_edge_diameters >= 1.0))
         throw std::invalid_argument("fast engine: cell edges must be at least one grain diameter");
+    if (tuning_.drift_m_s && !(std::isfinite(tuning_.drift_m_s->x) && std::isfinite(tuning_.drift_m_s->y) &&
+                               std::isfinite(tuning_.drift_m_s->z)))
+        throw std::invalid_argument("fast engine: the cell drift must be finite");
 }
 
 RunStats FastEngine::run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,

@@ -39,6 +39,7 @@ public:
     std::optional<InflowGrain> next() override;
     bool redraw_position(InflowGrain&) const override { return false; }
     std::int64_t total() const override { return static_cast<std::int64_t>(grains_.size()); }
+    const std::vector<InflowGrain>& grains() const { return grains_; }
 
 private:
     std::vector<InflowGrain> grains_;

@@ -72,6 +72,13 @@ double number_in(std::string_view key, const toml::node& v, std::string_view all
 double positive(std::string_view key, const toml::node& v, std::string_view allowed) {
     return number_in(key, v, allowed, 0.0, std::numeric_limits<double>::max(), true, false);
 }
+// A positive number in `unit`s, as SI: the product must be a finite, normal
+// positive number too (1e300 GPa or 1e-320 um would be inf or 0 inside).
+double positive_si(std::string_view key, const toml::node& v, std::string_view allowed, double unit) {
+    const double si = positive(key, v, allowed) * unit;
+    if (!(std::isfinite(si) && si >= std::numeric_limits<double>::min())) reject(key, v, allowed);
+    return si;
+}
 
 using Apply = std::function<void(model::Case&, const toml::node&, std::string_view key, std::string_view allowed)>;
 
@@ -105,12 +112,12 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) { return std::to_string(c.nozzle.outlets); }},
         {"nozzle.radial_offset_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.nozzle.radial_offset_m = positive(key, v, allowed) * units::mm;
+             c.nozzle.radial_offset_m = positive_si(key, v, allowed, units::mm);
          },
          [](const Case& c) { return exact_number(c.nozzle.radial_offset_m, units::mm); }},
         {"nozzle.outlet_diameter_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.nozzle.outlet_diameter_m = positive(key, v, allowed) * units::mm;
+             c.nozzle.outlet_diameter_m = positive_si(key, v, allowed, units::mm);
          },
          [](const Case& c) { return exact_number(c.nozzle.outlet_diameter_m, units::mm); }},
         {"nozzle.inclination_deg", "a number of degrees, 0 <= value < 90",
@@ -132,7 +139,7 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) { return q(c.powder.material); }},
         {"powder.youngs_modulus_gpa", "a number of GPa > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.powder.youngs_modulus_pa = positive(key, v, allowed) * units::gpa;
+             c.powder.youngs_modulus_pa = positive_si(key, v, allowed, units::gpa);
          },
          [](const Case& c) { return exact_number(c.powder.youngs_modulus_pa, units::gpa); }},
         {"powder.poisson_ratio", "a number, 0 <= value <= 0.5 (also K_S/K_N)",
@@ -142,7 +149,7 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) { return num(c.powder.poisson_ratio); }},
         {"powder.density_kg_m3", "a number of kg/m3 > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.powder.density_kg_m3 = positive(key, v, allowed);
+             c.powder.density_kg_m3 = positive_si(key, v, allowed, 1.0);
          },
          [](const Case& c) { return num(c.powder.density_kg_m3); }},
         {"powder.friction_coefficient", "a number >= 0",
@@ -152,7 +159,7 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) { return num(c.powder.friction_coefficient); }},
         {"powder.radius_um", "a number of micrometres > 0, smaller than the outlet radius",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.powder.radius_m = positive(key, v, allowed) * units::um;
+             c.powder.radius_m = positive_si(key, v, allowed, units::um);
          },
          [](const Case& c) { return exact_number(c.powder.radius_m, units::um); }},
         {"powder.grains", "an integer from 1 to 100000000",
@@ -165,12 +172,12 @@ const std::vector<KeySpec>& key_table() {
         // [process]
         {"process.carrier_gas_l_min", "a number of L/min > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.process.carrier_gas_m3_s = positive(key, v, allowed) * units::litre_per_min;
+             c.process.carrier_gas_m3_s = positive_si(key, v, allowed, units::litre_per_min);
          },
          [](const Case& c) { return exact_number(c.process.carrier_gas_m3_s, units::litre_per_min); }},
         {"process.deposition_rate_g_min", "a number of g/min > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.process.deposition_rate_kg_s = positive(key, v, allowed) * units::gram_per_min;
+             c.process.deposition_rate_kg_s = positive_si(key, v, allowed, units::gram_per_min);
          },
          [](const Case& c) { return exact_number(c.process.deposition_rate_kg_s, units::gram_per_min); }},
         {"process.dispersion", "\"none\" (0 deg), \"medium\" (5 deg), \"strong\" (10 deg), or a half-angle in degrees, 0 <= value < 90",
@@ -214,12 +221,12 @@ const std::vector<KeySpec>& key_table() {
         // [domain]
         {"domain.half_width_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.domain.half_width_m = positive(key, v, allowed) * units::mm;
+             c.domain.half_width_m = positive_si(key, v, allowed, units::mm);
          },
          [](const Case& c) { return exact_number(c.domain.half_width_m, units::mm); }},
         {"domain.depth_mm", "a number of mm > 0",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
-             c.domain.depth_m = positive(key, v, allowed) * units::mm;
+             c.domain.depth_m = positive_si(key, v, allowed, units::mm);
          },
          [](const Case& c) { return exact_number(c.domain.depth_m, units::mm); }},
         {"domain.standoffs_mm", "a non-empty list of distinct numbers of mm, each > 0 and <= domain.depth_mm",
@@ -331,6 +338,15 @@ void check_consistency(const model::Case& c, const toml::table& t) {
                 c.nozzle.outlets, fmt::format("{:.3g}", spacing / units::mm), short_number(c.nozzle.radial_offset_m / units::mm),
                 short_number(c.nozzle.outlet_diameter_m / units::mm)));
     }
+    const double dt = c.run.timestep_factor * c.powder.radius_m * std::sqrt(c.powder.density_kg_m3 /
+                                                                           c.powder.youngs_modulus_pa);
+    if (!(std::isfinite(dt) && dt >= std::numeric_limits<double>::min()))
+        throw CaseError(fmt::format(
+            "invalid combination of powder.radius_um = {}, powder.density_kg_m3 = {}, powder.youngs_modulus_gpa = {} "
+            "and run.timestep_factor = {} (allowed: values whose time step f r sqrt(rho / E) is a finite positive "
+            "number; here it is {} s)",
+            value_of("powder.radius_um"), value_of("powder.density_kg_m3"), value_of("powder.youngs_modulus_gpa"),
+            value_of("run.timestep_factor"), dt));
     const double reach = c.nozzle.radial_offset_m + 0.5 * c.nozzle.outlet_diameter_m;
     if (reach > c.domain.half_width_m)
         throw CaseError(fmt::format(
@@ -349,6 +365,7 @@ std::string short_number(double value) {
 
 std::string exact_number(double value_si, double unit) {
     if (!std::isfinite(value_si)) return fmt::format("{}", value_si);
+    if (value_si == 0.0) return std::signbit(value_si) ? "-0.0" : "0";  // TOML's "-0" is the integer 0
     for (int digits = 1; digits <= 17; ++digits) {
         // Round to `digits` significant digits, then write that number in its
         // shortest form (20, not 2e+01).

@@ -149,7 +149,7 @@ std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& pa
                 throw CaseError(fmt::format("{}:{}: invalid {} '{}' (allowed: a finite number)", path.string(),
                                             number, columns[k], cell));
         }
-        if (std::getline(row, cell, ','))
+        if (std::getline(row, cell, ',') || line.back() == ',')  // (a last, empty cell leaves no field to read)
             throw CaseError(fmt::format("{}:{}: more than the header's {} columns (allowed: exactly {})",
                                         path.string(), number, columns.size(), columns.size()));
         // grain and outlet are whole numbers in range (checked before any cast)
