@@ -31,6 +31,10 @@ std::size_t expected_in_flight(const model::Case& c, double speed) {
     return static_cast<std::size_t>(std::min<double>(static_cast<double>(c.powder.grains), 2.0 * rate * crossing)) + 1;
 }
 
+[[noreturn]] [[gnu::cold]] [[gnu::noinline]] void lost_track_of(std::int64_t grain) {
+    throw std::logic_error("fast engine: grain " + std::to_string(grain) + " has left its cell unnoticed");
+}
+
 // The velocity the cells drift at: the streams' common falling-frame velocity,
 // their axial part (the outlets' lateral parts cancel), for a grain entering
 // halfway through the insertion (a free grain's falling-frame velocity is
@@ -249,19 +253,21 @@ void FastRun::predict_crossing(std::int64_t g, double t_now) {
     for (int a = 0; a < 3; ++a) {
         if (U[a] == 0.0) continue;
         const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edges[a];
-        const double t_wall = (wall - P[a]) / U[a];
-        // The grain is in its cell now, so its next wall is ahead (up to
-        // round-off). If not, the cells have lost track of it: stop, rather
-        // than chase it with crossings at one instant for ever.
-        if (t_wall < t_now - 1e-6 * edges[a] / std::abs(U[a]))
-            throw std::logic_error("fast engine: grain " + std::to_string(g) + " has left its cell unnoticed");
-        const double t = std::max(t_wall, t_now);
+        const double t = std::max((wall - P[a]) / U[a], t_now);
         if (t < best) {
             best = t;
             axis = a;
         }
     }
     if (axis < 0 || best >= step_time(exit_step_[i], dt_)) return;  // leaves the box first
+    // A crossing now means the grain sits on (round-off) or behind its next
+    // wall. Far behind, the cells have lost track of it: stop, rather than
+    // chase it with crossings at one instant for ever.
+    if (best == t_now) [[unlikely]] {
+        const double wall = static_cast<double>(c[static_cast<std::size_t>(axis)] + (U[axis] > 0.0 ? 1 : 0)) * edges[axis];
+        const double behind = (P[axis] + U[axis] * t_now - wall) * (U[axis] > 0.0 ? 1.0 : -1.0);
+        if (behind > 1e-6 * edges[axis]) lost_track_of(g);
+    }
     queue_.push(make_event(EventKind::cross, best, g, -1, counter_[i], 0, axis));
 }
 
