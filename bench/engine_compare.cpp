@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         {"8 x 8 x 4, drifting (default)", {}},
         {"4 x 4 x 4, drifting", {.lateral_edge_diameters = 4, .axial_edge_diameters = 4}},
         {"16 x 16 x 2, drifting", {.lateral_edge_diameters = 16, .axial_edge_diameters = 2}},
-        {"4 x 4 x 16, at rest in the falling frame",
+        {"4 x 4 x 16, at rest in the lab",
          {.lateral_edge_diameters = 4, .axial_edge_diameters = 16, .drift_m_s = Vec3{}}},
     };
     for (const Tuning& t : tunings) {

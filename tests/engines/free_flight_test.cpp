@@ -313,3 +313,48 @@ TEST(FreeFlight, EarliestTouchWithAccelerationBoundIsNoLaterThanTheStraightLineT
     EXPECT_GT(checked, 200);
     EXPECT_EQ(earliest_touch({0.5 * R, 0, 0}, {1, 0, 0}, R, 1e4), 0.0);  // overlapping: now
 }
+
+// The cell crossing along gravity: y0 + v tau + a tau^2 / 2 leaves [lo, hi] at the first
+// instant it is outside, through the side it is heading for, for either sign of a and v,
+// including the parabola that turns inside and leaves through the other wall.
+TEST(FreeFlight, LeaveIntervalMatchesBruteForce) {
+    RandomGenerator rng(21, RandomStream::grain_placement);
+    const double lo = -1.0, hi = 2.0;
+    int turning = 0;
+    for (int n = 0; n < 3000; ++n) {
+        const double y0 = rng.uniform(lo, hi), v = rng.uniform(-5.0, 5.0);
+        const double a = n % 5 == 0 ? 0.0 : rng.uniform(-10.0, 10.0);
+        const IntervalExit out = leave_interval(y0, v, a, lo, hi);
+        auto y = [&](double s) { return y0 + v * s + 0.5 * a * s * s; };
+        if (!std::isfinite(out.tau)) {
+            EXPECT_EQ(a, 0.0);
+            EXPECT_EQ(v, 0.0);
+            continue;
+        }
+        // Inside up to the exit, outside just after, on the side reported.
+        for (int k = 1; k < 200; ++k) {
+            const double yk = y(out.tau * k / 200.0);
+            ASSERT_GE(yk, lo - 1e-12) << n;
+            ASSERT_LE(yk, hi + 1e-12) << n;
+        }
+        const double after = y(out.tau * (1 + 1e-6) + 1e-9);
+        if (out.side > 0) EXPECT_GT(after, hi) << n; else EXPECT_LT(after, lo) << n;
+        EXPECT_NEAR(y(out.tau), out.side > 0 ? hi : lo, 1e-9) << n;
+        if ((v > 0) != (out.side > 0)) ++turning;
+    }
+    EXPECT_GT(turning, 100);  // the turning parabolas were exercised
+}
+
+// On a wall and heading out leaves at once; on a wall heading in does not; at rest
+// without acceleration never leaves.
+TEST(FreeFlight, LeaveIntervalOnAWall) {
+    EXPECT_EQ(leave_interval(2.0, 1.0, 0.0, -1.0, 2.0).tau, 0.0);
+    EXPECT_EQ(leave_interval(2.0, 1.0, 0.0, -1.0, 2.0).side, +1);
+    EXPECT_EQ(leave_interval(-1.0, -1.0, 3.0, -1.0, 2.0).tau, 0.0);
+    EXPECT_EQ(leave_interval(-1.0, -1.0, 3.0, -1.0, 2.0).side, -1);
+    EXPECT_GT(leave_interval(-1.0, 1.0, 3.0, -1.0, 2.0).tau, 0.0);
+    EXPECT_EQ(leave_interval(0.5, 0.0, 0.0, -1.0, 2.0).tau, inf);
+    // Resting on the lower wall and pulled down: out at once; pulled up: through the top.
+    EXPECT_EQ(leave_interval(-1.0, 0.0, -2.0, -1.0, 2.0).tau, 0.0);
+    EXPECT_NEAR(leave_interval(-1.0, 0.0, 2.0, -1.0, 2.0).tau, std::sqrt(3.0), 1e-15);
+}

@@ -20,7 +20,8 @@ enum class EventKind : std::uint8_t { insert = 0, exit = 1, touch = 2, step = 3,
 // touch, step) happen at t_k = k dt exactly; their step is recovered from the time.
 struct Event {
     double time = 0.0;
-    // kind (top 3 bits), axis (2 bits), then a tie-break: for touches the two
+    // kind (top 3 bits), axis (2 bits), direction (1 bit: 1 for -1), then a
+    // tie-break in the low 58 bits: for touches the two
     // grains (so that simultaneous touches are taken in an order that does not
     // depend on which cell or event found them first), for the rest the
     // sequence of prediction.
@@ -30,14 +31,16 @@ struct Event {
 
     EventKind kind() const { return static_cast<EventKind>(order >> 61); }
     int axis() const { return static_cast<int>((order >> 59) & 3); }
+    int direction() const { return (order >> 58) & 1 ? -1 : +1; }  // of a cell crossing
 };
 static_assert(sizeof(Event) == 32);
 
 inline Event make_event(EventKind kind, double time, std::int64_t a = -1, std::int64_t b = -1,
-                        std::uint32_t counter_a = 0, std::uint32_t counter_b = 0, int axis = 0) {
+                        std::uint32_t counter_a = 0, std::uint32_t counter_b = 0, int axis = 0, int direction = 1) {
     Event e;
     e.time = time;
-    e.order = (static_cast<std::uint64_t>(kind) << 61) | (static_cast<std::uint64_t>(axis) << 59);
+    e.order = (static_cast<std::uint64_t>(kind) << 61) | (static_cast<std::uint64_t>(axis) << 59) |
+              (static_cast<std::uint64_t>(direction < 0 ? 1 : 0) << 58);
     if (kind == EventKind::touch) {  // grain ids are below 2^29 (case files allow 1e8 grains)
         const auto lo = static_cast<std::uint64_t>(std::min(a, b)), hi = static_cast<std::uint64_t>(std::max(a, b));
         e.order |= (lo << 29) | hi;

@@ -5,11 +5,12 @@
 
 namespace dedstream::engines {
 
-FallingFrameGrid::FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint,
-                                   std::size_t max_grains)
+FallingFrameGrid::FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, const Vec3& gravity_m_s2,
+                                   std::size_t bucket_hint, std::size_t max_grains)
     : edge_(edge_m),
       inv_edge_{1.0 / edge_m.x, 1.0 / edge_m.y, 1.0 / edge_m.z},
       drift_(drift_m_s),
+      gravity_(gravity_m_s2),
       next_(max_grains, -1),
       prev_(max_grains, -1),
       key_(max_grains, 0),

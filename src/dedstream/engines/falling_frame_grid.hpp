@@ -22,17 +22,24 @@ public:
     // least the largest contact distance. Along the stream (z) a longer edge
     // means fewer crossings.
     //
-    // The cells drift through the falling frame at the constant velocity
-    // `drift`: a cell is a box in Y = X - drift t. Choosing the stream's
-    // common velocity makes the grains nearly at rest among the cells, so
-    // they cross few walls; any drift is correct, only the cost changes.
-    FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains);
+    // The cells are at rest in a frame that moves through the lab at the
+    // constant velocity `drift`: a cell is a box in Y = x - drift t, where x =
+    // X + g t^2 / 2 is the lab position. With the stream's velocity as drift
+    // a free grain moves among the cells only at its velocity relative to the
+    // stream plus g times its age, so it crosses few walls however late it
+    // entered. Along gravity a grain's Y is a parabola, across it a line. Any
+    // drift is correct; only the cost changes.
+    FallingFrameGrid(const Vec3& edge_m, const Vec3& drift_m_s, const Vec3& gravity_m_s2, std::size_t bucket_hint,
+                     std::size_t max_grains);
 
     const Vec3& edge() const { return edge_; }
     const Vec3& drift() const { return drift_; }
+    const Vec3& gravity() const { return gravity_; }
+    // Cell coordinates of falling-frame position X at time t.
+    Vec3 cell_coordinates(const Vec3& X, double t) const { return X + gravity_ * (0.5 * t * t) - drift_ * t; }
     // The cell holding falling-frame position X at time t.
     Cell cell_of(const Vec3& X, double t) const {
-        const Vec3 Y = X - drift_ * t;
+        const Vec3 Y = cell_coordinates(X, t);
         return {static_cast<std::int64_t>(std::floor(Y.x * inv_edge_.x)),
                 static_cast<std::int64_t>(std::floor(Y.y * inv_edge_.y)),
                 static_cast<std::int64_t>(std::floor(Y.z * inv_edge_.z))};
@@ -102,6 +109,7 @@ private:
     Vec3 edge_;
     Vec3 inv_edge_;
     Vec3 drift_;
+    Vec3 gravity_;
     int shift_;
     std::vector<std::int64_t> head_;
     std::vector<std::int64_t> next_, prev_;

@@ -35,15 +35,11 @@ std::size_t expected_in_flight(const model::Case& c, double speed) {
     throw std::logic_error("fast engine: grain " + std::to_string(grain) + " has left its cell unnoticed");
 }
 
-// The velocity the cells drift at: the streams' common falling-frame velocity,
-// their axial part (the outlets' lateral parts cancel), for a grain entering
-// halfway through the insertion (a free grain's falling-frame velocity is
-// v - g t_entry). Any value is correct; this one makes grains cross few walls.
-Vec3 stream_drift(const model::Case& c, const Vec3& gravity) {
-    const double speed = inflow::grain_speed_m_s(c);
-    const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
-    const double mid_entry_s = rate > 0.0 ? 0.5 * static_cast<double>(c.powder.grains) / rate : 0.0;
-    return Vec3{0.0, 0.0, speed * std::cos(c.nozzle.inclination_rad)} - gravity * mid_entry_s;
+// The velocity the cells move at through the lab: the streams' common
+// velocity at the outlets, their axial part (the outlets' lateral parts
+// cancel). Any value is correct; this one makes grains cross few walls.
+Vec3 stream_drift(const model::Case& c) {
+    return Vec3{0.0, 0.0, inflow::grain_speed_m_s(c) * std::cos(c.nozzle.inclination_rad)};
 }
 
 class FastRun {
@@ -61,7 +57,7 @@ public:
           stepper_(config_, observer),
           grid_(Vec3{tuning.lateral_edge_diameters, tuning.lateral_edge_diameters, tuning.axial_edge_diameters} *
                     (2.0 * c.powder.radius_m),
-                tuning.drift_m_s.value_or(stream_drift(c, gravity_)),
+                tuning.drift_m_s.value_or(stream_drift(c)), gravity_,
                 2 * std::min<std::size_t>(expected_in_flight(c, inflow::grain_speed_m_s(c)),
                                           static_cast<std::size_t>(supply.total())),
                 static_cast<std::size_t>(supply.total())),
@@ -244,40 +240,40 @@ void FastRun::predict_crossing(std::int64_t g, double t_now) {
     const auto i = static_cast<std::size_t>(g);
     const FreeFlight& f = flight_[i];
     const Cell& c = grid_.cell(g);
+    // In cell coordinates the grain is at Y0 now, moving at V and accelerating
+    // at g (a line across gravity, a parabola along it).
+    const Vec3 Y0 = grid_.cell_coordinates(f.frame_position(t_now), t_now);
+    const Vec3 V = f.velocity(t_now, gravity_) - grid_.drift();
+    const double y0[3] = {Y0.x, Y0.y, Y0.z}, v[3] = {V.x, V.y, V.z};
+    const double a[3] = {gravity_.x, gravity_.y, gravity_.z};
     const double edges[3] = {grid_.edge().x, grid_.edge().y, grid_.edge().z};
-    double best = std::numeric_limits<double>::infinity();
+    IntervalExit best{std::numeric_limits<double>::infinity(), +1};
     int axis = -1;
-    // In cell coordinates Y = X - drift t the grain moves at U - drift.
-    const Vec3 V = f.U - grid_.drift();
-    const double U[3] = {V.x, V.y, V.z}, P[3] = {f.P.x, f.P.y, f.P.z};
-    for (int a = 0; a < 3; ++a) {
-        if (U[a] == 0.0) continue;
-        const double wall = static_cast<double>(c[static_cast<std::size_t>(a)] + (U[a] > 0.0 ? 1 : 0)) * edges[a];
-        const double t = std::max((wall - P[a]) / U[a], t_now);
-        if (t < best) {
-            best = t;
-            axis = a;
+    for (int k = 0; k < 3; ++k) {
+        const double lo = static_cast<double>(c[static_cast<std::size_t>(k)]) * edges[k];
+        const IntervalExit out = leave_interval(y0[k], v[k], a[k], lo, lo + edges[k]);
+        if (out.tau < best.tau) {
+            best = out;
+            axis = k;
         }
     }
-    if (axis < 0 || best >= step_time(exit_step_[i], dt_)) return;  // leaves the box first
-    // A crossing now means the grain sits on (round-off) or behind its next
-    // wall. Far behind, the cells have lost track of it: stop, rather than
-    // chase it with crossings at one instant for ever.
-    if (best == t_now) [[unlikely]] {
-        const double wall = static_cast<double>(c[static_cast<std::size_t>(axis)] + (U[axis] > 0.0 ? 1 : 0)) * edges[axis];
-        const double behind = (P[axis] + U[axis] * t_now - wall) * (U[axis] > 0.0 ? 1.0 : -1.0);
-        if (behind > 1e-6 * edges[axis]) lost_track_of(g);
+    const double t = t_now + best.tau;
+    if (axis < 0 || !(t < step_time(exit_step_[i], dt_))) return;  // leaves the box first
+    // A crossing now means the grain sits on (round-off) or beyond the wall it
+    // is heading for. Far beyond, the cells have lost track of it: stop,
+    // rather than chase it with crossings at one instant for ever.
+    if (best.tau == 0.0) [[unlikely]] {
+        const double lo = static_cast<double>(c[static_cast<std::size_t>(axis)]) * edges[axis];
+        const double wall = best.side > 0 ? lo + edges[axis] : lo;
+        if ((y0[axis] - wall) * best.side > 1e-6 * edges[axis]) lost_track_of(g);
     }
-    queue_.push(make_event(EventKind::cross, best, g, -1, counter_[i], 0, axis));
+    queue_.push(make_event(EventKind::cross, t, g, -1, counter_[i], 0, axis, best.side));
 }
 
 void FastRun::on_cross(const Event& e) {
     if (!valid(e.a, e.counter_a, GrainState::free)) return;
-    const auto i = static_cast<std::size_t>(e.a);
     const int axis = e.axis();
-    const Vec3 V = flight_[i].U - grid_.drift();
-    const double u = axis == 0 ? V.x : axis == 1 ? V.y : V.z;
-    const int direction = u > 0.0 ? 1 : -1;
+    const int direction = e.direction();
     grid_.step_cell(e.a, axis, direction);
     const std::int64_t first = first_step_at_or_after(e.time, dt_);
     grid_.for_each_in_new_slab(grid_.cell(e.a), axis, direction,

@@ -28,12 +28,13 @@ namespace dedstream::engines {
 struct FastEngineTuning {
     // Cell edges in grain diameters, across the nozzle axis (x, y) and along
     // it (z). Each must be at least 1 (a cell edge no shorter than the contact
-    // distance). Defaults measured in bench/engine_compare: in the drifting
-    // frame grains move mostly sideways, so wide, flat cells cross least.
+    // distance). Defaults measured in bench/engine_compare: among cells that
+    // move with the stream grains move mostly sideways, so wide, flat cells
+    // cross least.
     double lateral_edge_diameters = 8.0;
     double axial_edge_diameters = 4.0;
-    // The cells' velocity through the falling frame; unset: the streams'
-    // common velocity (their axial part, for a grain entering halfway).
+    // The cells' velocity through the lab; unset: the streams' common
+    // velocity at the outlets (its axial part).
     std::optional<Vec3> drift_m_s;
 };
 

@@ -49,6 +49,32 @@ double time_to_exit(const Vec3& x, const Vec3& v, const Vec3& g, const DomainBox
     return std::min({tx, ty, tz});
 }
 
+IntervalExit leave_interval(double y0, double v, double a, double lo, double hi) {
+    if (a < 0.0) {  // mirror, so that the acceleration points up
+        const IntervalExit m = leave_interval(-y0, -v, -a, -hi, -lo);
+        return {m.tau, -m.side};
+    }
+    if (a == 0.0) {
+        if (v > 0.0) return {std::max((hi - y0) / v, 0.0), +1};
+        if (v < 0.0) return {std::max((lo - y0) / v, 0.0), -1};
+        return {never, +1};
+    }
+    if (v >= 0.0) {  // rising faster and faster: through hi
+        const double d = hi - y0;
+        if (d <= 0.0) return {0.0, +1};
+        return {2.0 * d / (v + std::sqrt(v * v + 2.0 * a * d)), +1};
+    }
+    // Falling, slowing down: through lo if it gets there before turning...
+    const double d_lo = y0 - lo;
+    if (d_lo <= 0.0) return {0.0, -1};
+    const double disc = v * v - 2.0 * a * d_lo;
+    if (disc >= 0.0) return {2.0 * d_lo / (-v + std::sqrt(disc)), -1};
+    // ... else it turns at tau* = -v / a, v^2 / (2a) below y0, and rises
+    // from rest through hi.
+    const double rise = hi - y0 + v * v / (2.0 * a);
+    return {-v / a + std::sqrt(2.0 * std::max(rise, 0.0) / a), +1};
+}
+
 double earliest_touch(const Vec3& d, const Vec3& w, double contact_distance, double acceleration_bound) {
     if (acceleration_bound <= 0.0) return contact::time_to_touch(d, w, contact_distance);
     // |d + w t| - a t^2 / 2 >= |d| - |w| t - a t^2 / 2 > R until the root below.

@@ -35,6 +35,17 @@ struct FreeFlight {
 // if it never does.
 double time_to_exit(const Vec3& x, const Vec3& v, const Vec3& g, const DomainBox& box);
 
+// When y(tau) = y0 + v tau + a tau^2 / 2 next leaves the interval [lo, hi]
+// moving outwards: through hi moving up (side +1) or through lo moving down
+// (side -1); tau = infinity if never. A start on or beyond a wall, heading
+// out, leaves at tau = 0. (A cell crossing along gravity: y is a cell
+// coordinate, monotonic pieces either side of the turning point.)
+struct IntervalExit {
+    double tau;
+    int side;
+};
+IntervalExit leave_interval(double y0, double v, double a, double lo, double hi);
+
 // The earliest time >= 0 from now at which two free grains, whose falling-frame
 // separation is d and relative velocity w, can touch (|d| = R); negative if
 // never. With acceleration_bound > 0 the answer is a safe lower bound (re-check
