@@ -80,7 +80,7 @@ int run(const RunArgs& args) {
         listed = std::make_unique<inflow::ListedSupply>(io::read_inflow_csv(args.inflow_file, c));
         options.supply = listed.get();
     }
-    options.progress = &bar;
+    options.progress = args.quiet ? nullptr : &bar;
     options.keep_contacts = !args.out_dir.empty();  // only contacts.csv needs every record
     RunResult r = run_case(c, options);
 
