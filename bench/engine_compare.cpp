@@ -124,9 +124,9 @@ int main(int argc, char** argv) {
         engines::FastEngineTuning tuning;
     };
     const std::vector<Tuning> tunings = {
-        {"8 x 8 x 4, drifting (default)", {}},
-        {"4 x 4 x 4, drifting", {.lateral_edge_diameters = 4, .axial_edge_diameters = 4}},
-        {"16 x 16 x 2, drifting", {.lateral_edge_diameters = 16, .axial_edge_diameters = 2}},
+        {"16 x 16 x 2, moving (default)", {}},
+        {"8 x 8 x 4, moving", {.lateral_edge_diameters = 8, .axial_edge_diameters = 4}},
+        {"4 x 4 x 4, moving", {.lateral_edge_diameters = 4, .axial_edge_diameters = 4}},
         {"4 x 4 x 16, at rest in the lab",
          {.lateral_edge_diameters = 4, .axial_edge_diameters = 16, .drift_m_s = Vec3{}}},
     };

@@ -31,8 +31,8 @@ struct FastEngineTuning {
     // distance). Defaults measured in bench/engine_compare: among cells that
     // move with the stream grains move mostly sideways, so wide, flat cells
     // cross least.
-    double lateral_edge_diameters = 8.0;
-    double axial_edge_diameters = 4.0;
+    double lateral_edge_diameters = 16.0;
+    double axial_edge_diameters = 2.0;
     // The cells' velocity through the lab; unset: the streams' common
     // velocity at the outlets (its axial part).
     std::optional<Vec3> drift_m_s;
