@@ -8,7 +8,9 @@
 // speed-up and the collided fractions of both.
 // Part 2 runs the default case with the fast engine for G = 1e3 .. M and
 // prints wall time per grain and the process's peak resident memory.
-// Part 3 runs the densest case with other cell shapes and drifts.
+// Part 3 runs the densest case with other cell shapes and drifts, Part 4
+// the default cells against the previous ones on six kinds of stream, and
+// Part 5 the fast engine for insertions lasting from milliseconds to seconds.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -136,6 +138,51 @@ int main(int argc, char** argv) {
         std::printf("%-40s %10.3f %14.1f %10.4f %10.4f\n", t.label, r.wall_seconds,
                     static_cast<double>(r.stats.events) / static_cast<double>(grains), r.standoffs[0].fraction,
                     r.standoffs[1].fraction);
+        std::fflush(stdout);
+    }
+
+    // Part 4: the default cells against the previous default over the kinds
+    // of stream the paper covers (median of three runs each).
+    std::printf("\nPart 4: default cells (16 x 16 x 2) against 8 x 8 x 4 across streams, %lld grains\n",
+                static_cast<long long>(grains));
+    std::printf("%-44s %12s %12s %12s\n", "case", "16x16x2 s", "8x8x4 s", "ratio");
+    struct Stream {
+        const char* label;
+        Point point;
+        double dispersion_deg;
+    };
+    const std::vector<Stream> streams = {
+        {"2 L/min, 15 um, 50 g/min, medium", points[0], 5},
+        {"4 L/min, 15 um, 50 g/min, medium", points[1], 5},
+        {"4 L/min, 15 um, 50 g/min, strong", points[1], 10},
+        {"4 L/min, 35 um, 50 g/min, none", {"", 4, 35, 50}, 0},
+        {"8 L/min, 45 um, 30 g/min, medium", {"", 8, 45, 30}, 5},
+        {"8 L/min, 75 um, 10 g/min, medium", points[2], 5},
+    };
+    auto median_wall = [&](model::Case c, engines::Engine& engine) {
+        std::vector<double> w;
+        for (int repeat = 0; repeat < 3; ++repeat) w.push_back(run(c, &engine).wall_seconds);
+        std::sort(w.begin(), w.end());
+        return w[1];
+    };
+    for (const Stream& st : streams) {
+        model::Case c = make_case(st.point, grains, model::EngineKind::fast);
+        c.process.dispersion_rad = st.dispersion_deg * units::deg;
+        engines::FastEngine by_default, previous({.lateral_edge_diameters = 8, .axial_edge_diameters = 4});
+        const double a = median_wall(c, by_default), b = median_wall(c, previous);
+        std::printf("%-44s %12.3f %12.3f %12.2f\n", st.label, a, b, b / a);
+        std::fflush(stdout);
+    }
+
+    // Part 5: the cost per grain does not depend on how long the insertion
+    // lasts (the cells move with the stream through the lab, so gravity
+    // does not make early and late grains slide along them).
+    std::printf("\nPart 5: fast engine against the length of the insertion (4 L/min, 15 um, 4000 grains)\n");
+    std::printf("%14s %16s %10s %14s\n", "rate g/min", "insertion s", "wall s", "events/grain");
+    for (double rate : {50.0, 0.5, 0.05, 0.005}) {
+        const RunResult r = run(make_case({"", 4, 15, rate}, 4000, model::EngineKind::fast));
+        std::printf("%14g %16.4g %10.3f %14.1f\n", rate, 4000.0 / r.insertion_rate_per_s, r.wall_seconds,
+                    static_cast<double>(r.stats.events) / 4000.0);
         std::fflush(stdout);
     }
     return 0;

@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "dedstream/engines/time_stepper.hpp"
+#include "engines/stepper_test_config.hpp"
 
 using namespace dedstream;
 using namespace dedstream::engines;
+using dedstream::engines::test_support::inconel_stepper_config;
 
 namespace {
 
@@ -20,17 +22,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 
 double out_of(double face, double away) { return std::nextafter(face, away); }
 
-StepperConfig config(double dt) {
-    StepperConfig c;
-    c.timestep_s = dt;
-    c.gravity_m_s2 = {};
-    c.youngs_modulus_pa = 208e9;
-    c.poisson_ratio = 0.294;
-    c.friction_coefficient = 0.3;
-    c.density_kg_m3 = 8170;
-    c.max_radius_m = 15e-6;
-    return c;
-}
 
 struct Left {
     std::int64_t grain;
@@ -75,7 +66,7 @@ TEST(DomainBox, NaNCountsAsOutside) {
 TEST(DomainBox, RemoveEscapedGrainsRemovesExactlyTheOutsideOnesAndReportsThem) {
     const double dt = 1e-9, w = box.half_width_m;
     Recorder rec;
-    TimeStepper stepper(config(dt), rec);
+    TimeStepper stepper(inconel_stepper_config(dt), rec);
     struct Start {
         std::int64_t id;
         Vec3 x, v;

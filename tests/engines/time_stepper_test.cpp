@@ -1,4 +1,5 @@
 #include "dedstream/engines/time_stepper.hpp"
+#include "engines/stepper_test_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,19 +11,9 @@
 
 using namespace dedstream;
 using namespace dedstream::engines;
+using dedstream::engines::test_support::inconel_stepper_config;
 
 namespace {
-StepperConfig config(double dt, Vec3 gravity = {}) {
-    StepperConfig c;
-    c.timestep_s = dt;
-    c.gravity_m_s2 = gravity;
-    c.youngs_modulus_pa = 208e9;
-    c.poisson_ratio = 0.294;
-    c.friction_coefficient = 0.3;
-    c.density_kg_m3 = 8170;
-    c.max_radius_m = 15e-6;
-    return c;
-}
 
 struct Recorder final : observe::Observer {
     std::vector<observe::ContactRecord> began, ended;
@@ -35,7 +26,7 @@ TEST(TimeStepper, FreeFlightIsTheExactParabolaToRoundOff) {
     const double dt = 3e-9;
     const Vec3 g{0, 0, 9.81};
     Recorder rec;
-    TimeStepper s(config(dt, g), rec);
+    TimeStepper s(inconel_stepper_config(dt, g), rec);
     const Vec3 x0{1e-3, -2e-3, 0}, v0{-0.5, 0.3, 9.4};
     s.add_grain(0, x0, v0 - g * (0.5 * dt), 15e-6);  // half-step velocity
     const int steps = 500000;
@@ -53,7 +44,7 @@ TEST(TimeStepper, FreeFlightIsTheExactParabolaToRoundOff) {
 TEST(TimeStepper, ReportsTheExactOnsetInstantAndPoint) {
     const double dt = 1e-9;
     Recorder rec;
-    TimeStepper s(config(dt), rec);
+    TimeStepper s(inconel_stepper_config(dt), rec);
     // Grain 1 approaches grain 0 along -x with an offset in y; touch when |d| = 30 um.
     const double b = 12e-6, gap_x = std::sqrt(30e-6 * 30e-6 - b * b);
     const double v = 2.0, t_touch = 7.3 * dt;
@@ -72,7 +63,7 @@ TEST(TimeStepper, ThreeGrainChainConservesMomentumAndEnergy) {
     // is exact, energy converges.
     for (double dt : {3e-10, 3e-11}) {
         Recorder rec;
-        TimeStepper s(config(dt), rec);
+        TimeStepper s(inconel_stepper_config(dt), rec);
         s.add_grain(0, {-30.01e-6, 0, 0}, {1.0, 0, 0}, 15e-6);
         s.add_grain(1, {0, 0, 0}, {}, 15e-6);
         s.add_grain(2, {30.0e-6 + 1e-12, 0, 0}, {}, 15e-6);
@@ -98,7 +89,7 @@ TEST(TimeStepper, NeighbourListFindsExactlyTheOverlapsThatBruteForceFinds) {
     // step the overlapping pairs by brute force must equal the stepper's
     // contacts after that step.
     Recorder rec;
-    TimeStepper s(config(2e-9), rec);
+    TimeStepper s(inconel_stepper_config(2e-9), rec);
     RandomGenerator rng(9, RandomStream::grain_placement);
     const int n = 300;
     const double box = 400e-6;

@@ -1,0 +1,20 @@
+#pragma once
+// The stepper configuration the engine tests share: Inconel 718 grains of
+// 15 um (SPEC §3) on a given step, with optional gravity.
+#include "dedstream/engines/time_stepper.hpp"
+
+namespace dedstream::engines::test_support {
+
+inline StepperConfig inconel_stepper_config(double dt, Vec3 gravity = {}) {
+    StepperConfig c;
+    c.timestep_s = dt;
+    c.gravity_m_s2 = gravity;
+    c.youngs_modulus_pa = 208e9;
+    c.poisson_ratio = 0.294;
+    c.friction_coefficient = 0.3;
+    c.density_kg_m3 = 8170;
+    c.max_radius_m = 15e-6;
+    return c;
+}
+
+}  // namespace dedstream::engines::test_support
