@@ -499,7 +499,7 @@ TEST(ResultsSummaryJson, NoContactsGivesNullMeanRebound) {
     r.mean_rebound_deg = std::numeric_limits<double>::quiet_NaN();
     const auto j = summary_json(r);
     EXPECT_TRUE(j["mean_rebound_deg"].is_null());
-    EXPECT_NO_THROW(nlohmann::json::parse(j.dump()));
+    EXPECT_FALSE(nlohmann::json::parse(j.dump()).is_discarded());  // parses (it throws on invalid JSON)
 }
 
 // A batch too short for a steady state (200 grains all inside 2 T_f) writes no window (null), never reversed bounds;
