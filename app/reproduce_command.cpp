@@ -1,4 +1,4 @@
-// dedstream reproduce [--out DIR] [--grains N] [--figures 4,5,6,7,8] [--studies workplane,batch_size,models]
+// dedstream reproduce [--out DIR] [--grains N] [--figures 4,5,6,7,8] [--studies workplane,batch_size,models[,gas]]
 //                     [--set KEY=VALUE]... [--threads N]
 //
 // Runs the paper's campaigns (resumable, like sweeps), then draws the figures
@@ -163,7 +163,7 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--out", a->out_dir, "Output directory")->capture_default_str()->type_name("DIR");
     cmd->add_option("--grains", a->grains, "Grains per run, 1 to 100000000")->capture_default_str()->type_name("N");
     cmd->add_option("--figures", a->figures, "Which figures, e.g. 4,8")->capture_default_str();
-    cmd->add_option("--studies", a->studies, "Which studies beyond the paper: workplane, batch_size, models, or none")
+    cmd->add_option("--studies", a->studies, "Which studies beyond the paper: workplane, batch_size, models, gas (not in the default), or none")
         ->capture_default_str();
     cmd->add_option("--set", a->sets, "Override a case key in every run, e.g. process.insertion=poisson")
         ->type_name("KEY=VALUE")

@@ -59,6 +59,7 @@ COLUMNS = {
         "x_m": ("x_m",), "y_m": ("y_m",), "z_m": ("z_m",),
         "rebound_i_deg": ("rebound_i_deg",), "rebound_j_deg": ("rebound_j_deg",),
         "ended_by_exit": ("ended_by_exit",),
+        "grain_i": ("grain_i",), "grain_j": ("grain_j",), "wall_rebounded_count": ("wall_rebounded_count",),
         **_velocity_columns(),
     },
     "samples.csv": {"x_m": ("x_m",), "y_m": ("y_m",), "z_m": ("z_m",)},
@@ -530,11 +531,14 @@ class Reproduce:
         return {n: c for n, c in self.campaigns.items() if c.points}
 
     def run_set(self):
-        """The campaign of runs (fig7_8), or None."""
-        for c in self.campaigns.values():
-            if c.runs:
+        """The campaign of runs (fig7_8), or None; never a study's runs (gas/), which are no Fig. 7/8 runs."""
+        for name, c in self.campaigns.items():
+            if c.runs and name not in RUN_STUDIES:
                 return c
         return None
+
+
+RUN_STUDIES = ("gas",)   # studies whose campaign is a set of run directories
 
 
 def is_reproduce(path):

@@ -456,7 +456,7 @@ def _campaign_sections(sens, conv, conv_campaign):
     return L
 
 
-def build(rep, ref=None, refdir=None, plot_seconds=None, log=style.QUIET, studies=study_sections.STUDIES):
+def build(rep, ref=None, refdir=None, plot_seconds=None, log=style.QUIET, studies=study_sections.DEFAULT_STUDIES):
     """The lines of report.md and (values within tolerance, values compared).
 
     studies: the sections of the studies beyond the paper (workplane, batch_size) to write."""
@@ -485,7 +485,7 @@ def build(rep, ref=None, refdir=None, plot_seconds=None, log=style.QUIET, studie
 
 
 def write(source, reference=None, out=None, plot_seconds=None, log=style.QUIET, reference_dir=None,
-          studies=study_sections.STUDIES):
+          studies=study_sections.DEFAULT_STUDIES):
     """Writes report.md for a reproduce directory into out (default: the directory).
 
     reference: a directory with paper_values.csv and paper_rebound.csv, or what

@@ -7,6 +7,8 @@
 - batch_size/: the densest (2 L/min) and the default (4 L/min) point for batches
   of 10^3 ... 10^5 grains: the batch collided fractions against the steady-state
   fractions (grains inserted while the stream about them is fully developed).
+- gas/: the paper's caveat measured (dedstream.gas_study): the Fig. 7/8 cases and the Fig. 4
+  corners without gas and with the outlets' jets, without and with a work piece at 13 mm.
 - models/: the Fig. 7/8 (= default) point and the densest Fig. 4 point under other
   models (contact law, restitution, size distribution, annular nozzle): each
   variant's difference from the paper's model (or, for the lognormal powder, from
@@ -25,8 +27,9 @@ from . import io
 from .figures import style
 from .figures.style import fmt_g, thousands
 
-WORKPLANE, BATCH, MODELS = "workplane", "batch_size", "models"
-STUDIES = (WORKPLANE, BATCH, MODELS)
+WORKPLANE, BATCH, MODELS, GAS = "workplane", "batch_size", "models", "gas"
+STUDIES = (WORKPLANE, BATCH, MODELS, GAS)
+DEFAULT_STUDIES = (WORKPLANE, BATCH, MODELS)    # reproduce's default; gas/ only when asked for (its cost)
 FLUX, RADIUS, RATE, GRAINS = ("process.carrier_gas_l_min", "powder.radius_um", "process.deposition_rate_g_min",
                               "powder.grains")
 NOISE_SE = 2.0          # |difference| < 2 SE: within noise (hatched in the maps)
@@ -332,11 +335,12 @@ def batch_section(c):
 
 def sections(rep, studies, log=style.QUIET):
     """The report sections of the studies asked for that the reproduce directory holds."""
-    makers = {WORKPLANE: workplane_section, BATCH: batch_section, MODELS: models_section}
+    from .gas_study import gas_section
+    makers = {WORKPLANE: workplane_section, BATCH: batch_section, MODELS: models_section, GAS: gas_section}
     L = []
     for name in studies:
         c = rep.campaigns.get(name)
-        if c is None or not c.points:
+        if c is None or not (c.points or c.runs):
             log.info(f"{name}/ not found: no {name} section in report.md")
             L += [f"## Study {name}/", "", "Not run in this output.", ""]
             continue

@@ -500,3 +500,95 @@ def write_models_study(root):
     with open(os.path.join(d, "campaign.json"), "w") as f:
         json.dump(desc, f, indent=1)
     return d
+
+
+# --------------------------------------------------------------------------------------
+# The gas study: run directories with crossings.csv and contacts.csv, campaign.json labels
+# --------------------------------------------------------------------------------------
+
+GAS_GRAINS = 40
+GAS_POINTS = ("fig78_medium", "fig4_2lmin_75um")
+GAS_SEEDS = {"fig78_medium": 11, "fig4_2lmin_75um": 12}
+GAS_MASS = 1.2e-10
+
+
+def gas_radius_m(grain, gas):
+    """Where a grain crosses both planes (on the x axis): jets focus the stream to half the radius."""
+    return (0.05 + 0.05 * grain) * 1e-3 * (0.5 if gas == "jets" else 1.0)
+
+
+def gas_contacts(gas, wall):
+    """(grain_i, grain_j, z_m, rebound_i, rebound_j, wall_rebounded_count) of a run."""
+    rows = [(0, 1, 5e-3, 10.0, 20.0, 0), (2, 3, 15e-3 if not wall else 12e-3, 30.0, 40.0, 0)]
+    if gas == "jets":
+        rows.append((4, 5, 10e-3, 5.0, 5.0, 0))
+    if wall:
+        rows += [(6, 7, 12.5e-3, 50.0, 70.0, 1), (8, 9, 11.5e-3, 60.0, 80.0 if gas == "none" else 40.0, 2)]
+    return rows
+
+
+def _gas_summary(point, gas, wall, contacts):
+    g = GAS_GRAINS
+    f13 = len({x for c in contacts if c[2] <= 13e-3 for x in c[:2]}) / g
+    f20 = len({x for c in contacts if c[2] <= 20e-3 for x in c[:2]}) / g
+    angles = np.array([a for c in contacts for a in c[3:5]])
+    s = {"grains": g, "seed": GAS_SEEDS[point], "wall_seconds": 2.0 if gas == "jets" else 0.5,
+         "collided_fraction": {"13": f13, "20": f20},
+         "standard_error": {"13": math.sqrt(2 * f13 * (1 - f13) / g), "20": math.sqrt(2 * f20 * (1 - f20) / g)},
+         "contacts": len(contacts), "mean_rebound_deg": float(angles.mean()),
+         "rebound_standard_error_deg": float(angles.std(ddof=1) / math.sqrt(len(contacts))),
+         "case": {**base_case(**{"powder.grains": g, "run.seed": GAS_SEEDS[point]}),
+                  "gas": {"model": gas}, "substrate": {"standoff_mm": 13 if wall else 0}}}
+    if wall:
+        caught = 0.30 if gas == "none" else 0.45
+        s["substrate"] = {"standoff_mm": 13, "behaviour": "rebound", "landed_mass_fraction": 0.05,
+                          "caught_mass_fraction": caught, "rebounded_mass_fraction": 1 - caught - 0.05,
+                          "rebounded_contacts": {"count": sum(c[5] > 0 for c in contacts)}}
+    return s
+
+
+def write_gas_run(d, point, gas, wall):
+    os.makedirs(d, exist_ok=True)
+    contacts = gas_contacts(gas, wall)
+    with open(os.path.join(d, "contacts.csv"), "w") as f:
+        f.write("grain_i,grain_j,onset_time_s,x_m,y_m,z_m,rebound_i_deg,rebound_j_deg"
+                + (",wall_rebounded_count\n" if wall else "\n"))
+        for i, j, z, a, b, w in contacts:
+            f.write(f"{i},{j},0.001,0,0,{z!r},{a},{b}" + (f",{w}\n" if wall else "\n"))
+    with open(os.path.join(d, "crossings.csv"), "w") as f:
+        f.write("grain,standoff_m,time_s,x_m,y_m,vx_m_s,vy_m_s,vz_m_s,radius_m,mass_kg,contacts_before\n")
+        for s in () if wall else (0.013, 0.02):     # the planes at and behind the wall see no grain
+            for g in range(GAS_GRAINS):
+                f.write(f"{g},{s},0.001,{gas_radius_m(g, gas)!r},0,0,0,9,1.5e-05,{GAS_MASS},0\n")
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump(_gas_summary(point, gas, wall, contacts), f)
+
+
+def write_gas_study(root, seeds=None):
+    """gas/ of a reproduce directory: two points, each with gas none and jets, open and with the wall."""
+    seeds = seeds or GAS_SEEDS
+    base = os.path.join(root, "gas")
+    entries = []
+    for point in GAS_POINTS:
+        for gas in ("none", "jets"):
+            for wall in (False, True):
+                name = f"{point}.gas_{gas}.{'wall13' if wall else 'open'}"
+                write_gas_run(os.path.join(base, name), point, gas, wall)
+                if seeds[point] != GAS_SEEDS[point] and gas == "jets":
+                    p = os.path.join(base, name, "summary.json")
+                    with open(p) as f:
+                        s = json.load(f)
+                    s["seed"] = seeds[point]
+                    with open(p, "w") as f:
+                        json.dump(s, f)
+                entries.append({"values": {"gas.model": gas, "substrate.standoff_mm": 13 if wall else 0},
+                                "dir": name, "point": point, "gas": gas, "substrate": "wall13" if wall else "open",
+                                "wall_seconds": 1.0})
+    base_case_ = base_case(**{"powder.grains": GAS_GRAINS})
+    base_case_["substrate"] = {"restitution": 0.5, "friction": 0.3, "melt_pool_diameter_mm": 1.0}
+    base_case_["gas"] = {"species": "argon", "drag": "schiller_naumann"}
+    with open(os.path.join(base, "campaign.json"), "w") as f:
+        json.dump({"name": "gas", "title": "gas", "axes": {"gas.model": ["none", "jets"],
+                                                           "substrate.standoff_mm": [0, 13]},
+                   "base": base_case_, "points": entries}, f)
+    return base

@@ -324,3 +324,79 @@ TEST(PaperCampaigns, ModelsCampaignJsonNamesEachPointsVariant) {
     EXPECT_FALSE(stored->at("summary").at("rebound_standard_error_deg").is_null());
     std::filesystem::remove_all(dir);
 }
+
+// The gas study: the Fig. 7/8 cases and the Fig. 4 corners, each with no gas
+// and with jets, each without a work piece and with a rebounding one at 13 mm;
+// the four runs of a point share its seed, and points differ.
+TEST(PaperCampaigns, GasStudyRunsEveryPointUnderBothGasesWithAndWithoutTheWall) {
+    const auto runs = sweep::gas_runs(base_with_grains(500));
+    struct Want {
+        const char* point;
+        double dispersion_deg, flux_l_min, radius_um;
+    };
+    const Want points[] = {{"fig78_none", 0, 4, 15},        {"fig78_medium", 5, 4, 15},
+                           {"fig78_strong", 10, 4, 15},     {"fig4_2lmin_15um", 5, 2, 15},
+                           {"fig4_2lmin_75um", 5, 2, 75},   {"fig4_8lmin_15um", 5, 8, 15},
+                           {"fig4_8lmin_75um", 5, 8, 75}};
+    ASSERT_EQ(runs.size(), 7u * 4);
+    std::set<std::uint64_t> seeds;
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const Want& w = points[i / 4];
+        const model::Case& k = runs[i].case_;
+        const bool jets = (i % 4) >= 2, wall = (i % 2) == 1;
+        SCOPED_TRACE(runs[i].name);
+        EXPECT_EQ(runs[i].name,
+                  std::string(w.point) + (jets ? ".gas_jets" : ".gas_none") + (wall ? ".wall13" : ".open"));
+        EXPECT_DOUBLE_EQ(k.process.dispersion_rad / units::deg, w.dispersion_deg);
+        EXPECT_DOUBLE_EQ(k.process.carrier_gas_m3_s / units::litre_per_min, w.flux_l_min);
+        EXPECT_NEAR(k.powder.radius_m / units::um, w.radius_um, 1e-9);
+        EXPECT_DOUBLE_EQ(k.process.deposition_rate_kg_s / units::gram_per_min, 50.0);
+        EXPECT_EQ(k.process.speed_model, model::SpeedModel::size_independent);
+        EXPECT_TRUE(k.contact.enabled);
+        EXPECT_EQ(k.powder.grains, 500);
+        EXPECT_EQ(k.gas.model, jets ? model::GasModel::jets : model::GasModel::none);
+        EXPECT_EQ(k.gas.drag, model::DragLaw::schiller_naumann);
+        EXPECT_DOUBLE_EQ(k.substrate.standoff_m / units::mm, wall ? 13.0 : 0.0);
+        EXPECT_EQ(k.substrate.behaviour, model::SubstrateBehaviour::rebound);
+        EXPECT_DOUBLE_EQ(k.substrate.melt_pool_diameter_m / units::mm, 1.0);
+        // the per-grain files the collided/never-collided split is computed from
+        const auto& out = k.observe.outputs;
+        EXPECT_NE(std::find(out.begin(), out.end(), "crossings"), out.end());
+        EXPECT_NE(std::find(out.begin(), out.end(), "contacts"), out.end());
+        EXPECT_EQ(std::find(out.begin(), out.end(), "substrate") != out.end(), wall);
+        // one seed per point, shared by its four runs
+        EXPECT_EQ(k.run.seed, runs[i - i % 4].case_.run.seed);
+        seeds.insert(k.run.seed);
+        names.insert(runs[i].name);
+        ASSERT_EQ(runs[i].labels.size(), 3u);
+        EXPECT_EQ(runs[i].labels[0].second, w.point);
+    }
+    EXPECT_EQ(seeds.size(), 7u);
+    EXPECT_EQ(names.size(), runs.size());
+    // A --set of a key the study varies applies everywhere but in gas/.
+    const auto reach = sweep::check_reproduce_overrides({"gas.model=jets"}, {4}, {"gas"});
+    EXPECT_EQ(reach[0].not_applied_in, (std::vector<std::string>{"gas"}));
+}
+
+// campaign.json of the gas study names each run's point, gas and work piece.
+TEST(PaperCampaigns, GasCampaignJsonLabelsEveryRun) {
+    const auto dir = fresh_dir("gas");
+    auto runs = sweep::gas_runs(base_with_grains(20));
+    runs.resize(4);  // one point's four runs
+    for (const auto& r : runs) io::run_to_directory(r.case_, dir / r.name);
+    sweep::write_campaign_json(sweep::gas_campaign(base_with_grains(20)), runs, dir, {1.0, 4, 0});
+    const auto j = read_json(dir / "campaign.json");
+    EXPECT_EQ(j.at("name"), "gas");
+    ASSERT_EQ(j.at("points").size(), 4u);
+    EXPECT_EQ(j.at("points")[3].at("dir"), "fig78_none.gas_jets.wall13");
+    EXPECT_EQ(j.at("points")[3].at("gas"), "jets");
+    EXPECT_EQ(j.at("points")[3].at("substrate"), "wall13");
+    EXPECT_EQ(j.at("points")[3].at("point"), "fig78_none");
+    EXPECT_EQ(j.at("points")[3].at("values").at("gas.model"), "jets");
+    EXPECT_DOUBLE_EQ(j.at("points")[3].at("values").at("substrate.standoff_mm").get<double>(), 13.0);
+    EXPECT_EQ(j.at("points")[2].at("values").at("substrate.standoff_mm"), 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / runs[3].name / "substrate.csv"));
+    EXPECT_TRUE(std::filesystem::exists(dir / runs[0].name / "crossings.csv"));
+    std::filesystem::remove_all(dir);
+}

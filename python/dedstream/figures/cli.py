@@ -19,6 +19,7 @@ import time
 
 from .. import io, paper, report, studies
 from . import convergence, density, fractions, rebound, style
+from . import gas_study as gas_figure
 from . import studies as study_figures
 
 ALL_FIGURES = (4, 5, 6, 7, 8)
@@ -85,7 +86,7 @@ def parser():
                     help="directory with paper_values.csv and paper_rebound.csv (the paper's stated values)")
     ap.add_argument("--figures", type=parse_figures, default=set(ALL_FIGURES), metavar="LIST",
                     help="figures to make, e.g. 4,5,8 (default: all of 4,5,6,7,8)")
-    ap.add_argument("--studies", type=parse_studies, default=list(studies.STUDIES), metavar="LIST",
+    ap.add_argument("--studies", type=parse_studies, default=list(studies.DEFAULT_STUDIES), metavar="LIST",
                     help="reproduce directories: the studies beyond the paper to draw and report, e.g. "
                          "workplane,batch_size,models (default), or none")
     ap.add_argument("--no-report", action="store_true", help="do not write report.md")
@@ -143,7 +144,7 @@ def _reproduce(d, out, args, ref, log, started):
         res.attempt(convergence.NAME, lambda: convergence.fig8_convergence(
             rep.campaigns[convergence.NAME], out, run_set, dpi=args.dpi, log=log), log)
     makers = {studies.WORKPLANE: study_figures.workplane, studies.BATCH: study_figures.batch_size,
-              studies.MODELS: study_figures.models}
+              studies.MODELS: study_figures.models, studies.GAS: gas_figure.gas}
     for name in args.studies:
         if name not in rep.campaigns:
             log.info(f"{name}/ not found: no {name} figures (run reproduce with --studies {name})")

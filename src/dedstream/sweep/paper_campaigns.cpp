@@ -154,7 +154,7 @@ std::vector<Campaign> paper_sweeps(const toml::table& base, const std::vector<in
     return out;
 }
 
-std::vector<std::string> study_names() { return {"workplane", "batch_size", "models"}; }
+std::vector<std::string> study_names() { return {"workplane", "batch_size", "models", "gas"}; }
 
 std::vector<std::string> model_variant_keys() {
     return {"contact.model", "contact.restitution", "powder.size_distribution", "powder.radius_um", "nozzle.preset"};
@@ -335,7 +335,9 @@ std::vector<KeyUse> key_use(const std::vector<int>& figures, const std::vector<s
     for (KeyUse& u : uses) u.set_keys.insert(u.set_keys.end(), everywhere.begin(), everywhere.end());
     // The studies beyond the paper are side campaigns whose every key is by
     // design: a --set of one of them applies everywhere else.
-    for (const Campaign& c : study_sweeps(toml::table{}, studies)) {
+    std::vector<Campaign> side = study_sweeps(toml::table{}, studies);
+    if (std::find(studies.begin(), studies.end(), "gas") != studies.end()) side.push_back(gas_campaign(toml::table{}));
+    for (const Campaign& c : side) {
         KeyUse u{c.name, true, {}, keys_in(c.spec.base)};
         for (const GridAxis& a : c.spec.axes) u.axis_keys.push_back(a.key);
         uses.push_back(std::move(u));
@@ -401,6 +403,85 @@ std::vector<NamedCase> density_runs(const toml::table& base, double sample_inter
     return out;
 }
 
+namespace {
+// A point of the gas study: its name and the values of the three point axes.
+struct GasStudyPoint {
+    const char* name;
+    const char* dispersion;
+    std::int64_t flux_l_min, radius_um;
+};
+
+// The Fig. 7/8 cases (4 L/min, 15 um, three dispersions), then the corners of
+// Fig. 4's grid at medium dispersion (r = 15 and 75 um at 2 and 8 L/min).
+std::vector<GasStudyPoint> gas_study_points() {
+    return {{"fig78_none", "none", 4, 15},           {"fig78_medium", "medium", 4, 15},
+            {"fig78_strong", "strong", 4, 15},       {"fig4_2lmin_15um", "medium", 2, 15},
+            {"fig4_2lmin_75um", "medium", 2, 75},    {"fig4_8lmin_15um", "medium", 8, 15},
+            {"fig4_8lmin_75um", "medium", 8, 75}};
+}
+
+constexpr const char* gas_point_keys[] = {"process.dispersion", "process.carrier_gas_l_min", "powder.radius_um"};
+}  // namespace
+
+Campaign gas_campaign(const toml::table& base) {
+    Campaign c{"gas", "The carrier gas the paper leaves out: no gas against jets, without and with a work piece",
+               {base, {}}, {}};
+    set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
+    set(c.spec.base, "process.deposition_rate_g_min", toml::value<std::int64_t>(50));
+    set(c.spec.base, "contact.enabled", toml::value<bool>(true));
+    set(c.spec.base, "observe.outputs", toml::array{"contacts", "crossings"});
+    // The work piece when there is one: the keys' defaults (e = 0.5, mu = 0.3)
+    // and a melt pool of the catchment's 1 mm, so that what it catches is
+    // comparable with the open runs' eta(1 mm).
+    set(c.spec.base, "substrate.behaviour", toml::value<std::string>("rebound"));
+    set(c.spec.base, "substrate.restitution", toml::value<double>(0.5));
+    set(c.spec.base, "substrate.friction", toml::value<double>(0.3));
+    set(c.spec.base, "substrate.melt_pool_diameter_mm", toml::value<double>(gas_study_melt_pool_mm));
+    c.spec.axes = {{gas_point_keys[0], toml::array{"none", "medium", "strong"}},
+                   {gas_point_keys[1], toml::array{4, 2, 8}},
+                   {gas_point_keys[2], toml::array{15, 75}},
+                   {"gas.model", toml::array{"none", "jets"}},
+                   {"substrate.standoff_mm", toml::array{0, gas_study_wall_standoff_mm}}};
+    return c;
+}
+
+std::vector<NamedCase> gas_runs(const toml::table& base) {
+    const Campaign c = gas_campaign(base);
+    const std::uint64_t base_seed = io::build_case(c.spec.base).run.seed;
+    std::vector<NamedCase> out;
+    for (const GasStudyPoint& p : gas_study_points()) {
+        const std::vector<std::pair<std::string, std::string>> point_values = {
+            {gas_point_keys[0], p.dispersion},
+            {gas_point_keys[1], std::to_string(p.flux_l_min)},
+            {gas_point_keys[2], std::to_string(p.radius_um)}};
+        toml::table t = c.spec.base;
+        set(t, gas_point_keys[0], toml::value<std::string>(p.dispersion));
+        set(t, gas_point_keys[1], toml::value<std::int64_t>(p.flux_l_min));
+        set(t, gas_point_keys[2], toml::value<std::int64_t>(p.radius_um));
+        // One seed for the point's four runs: the gas and the wall change, the grains do not.
+        set(t, "run.seed", toml::value<std::int64_t>(static_cast<std::int64_t>(derive_seed(base_seed, point_values))));
+        for (const char* gas : {"none", "jets"})
+            for (const bool wall : {false, true}) {
+                toml::table r = t;
+                set(r, "gas.model", toml::value<std::string>(gas));
+                set(r, "substrate.standoff_mm", toml::value<double>(wall ? gas_study_wall_standoff_mm : 0.0));
+                if (wall) set(r, "observe.outputs", toml::array{"contacts", "crossings", "substrate"});
+                const std::string wall_name = wall ? "wall13" : "open";
+                NamedCase run{fmt::format("{}.gas_{}.{}", p.name, gas, wall_name), point_values, io::build_case(r),
+                              {{"point", p.name}, {"gas", gas}, {"substrate", wall_name}}};
+                run.values.emplace_back("gas.model", gas);
+                run.values.emplace_back("substrate.standoff_mm", wall ? value_text(toml::value<double>(
+                                                                            gas_study_wall_standoff_mm))
+                                                                      : value_text(toml::value<std::int64_t>(0)));
+                const engines::RunDemand demand = engines::demand_of_case(run.case_);
+                engines::require_feasible(run.case_, demand, engines::estimate_cost(run.case_, demand, true),
+                                          engines::this_machine());
+                out.push_back(std::move(run));
+            }
+    }
+    return out;
+}
+
 void write_campaign_json(const Campaign& c, const std::vector<SweepPoint>& points, const std::filesystem::path& dir,
                          const CampaignTiming& timing) {
     nlohmann::ordered_json entries = nlohmann::ordered_json::array();
@@ -423,6 +504,7 @@ void write_campaign_json(const Campaign& c, const std::vector<NamedCase>& runs, 
         if (!f) throw std::runtime_error("campaign.json: " + (dir / r.name / "summary.json").string() + " is missing");
         nlohmann::ordered_json e = point_entry(c, r.values, r.case_, nlohmann::json::parse(f));
         e["dir"] = r.name;
+        for (const auto& [key, label] : r.labels) e[key] = label;
         entries.push_back(std::move(e));
     }
     write_json(c, std::move(entries), dir, timing,

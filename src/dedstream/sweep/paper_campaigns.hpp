@@ -61,7 +61,11 @@ std::vector<Campaign> paper_sweeps(const toml::table& base, const std::vector<in
 //                 Fig. 4 point, 2 L/min, both 15 um and 50 g/min, under the
 //                 variants of model_variants(): contact law, restitution,
 //                 powder size distribution, nozzle kind, each against the
-//                 paper's model (or the mono powder of the same D50).
+//                 paper's model (or the mono powder of the same D50);
+//   "gas"         the paper's caveat (the carrier gas left out), measured: the
+//                 Fig. 7/8 cases and the Fig. 4 corners with gas.model none and
+//                 jets, without and with a rebounding work piece at 13 mm
+//                 (gas_runs: run directories, for the per-grain files).
 std::vector<std::string> study_names();
 
 // The "models" study's variant keys and variants, in the order of its table.
@@ -81,8 +85,27 @@ struct NamedCase {
     std::string name;
     std::vector<std::pair<std::string, std::string>> values;  // (axis key, value as text)
     model::Case case_;
+    // Written into the run's campaign.json entry as they are (the gas study:
+    // which point, which gas, which work piece); empty for the density runs.
+    std::vector<std::pair<std::string, std::string>> labels = {};
 };
 std::vector<NamedCase> density_runs(const toml::table& base, double sample_interval_us = 20.0);
+
+// The "gas" study: 7 points (the Fig. 7/8 cases, 4 L/min, 15 um, dispersion
+// none / medium / strong; the Fig. 4 corners, medium, r = 15 and 75 um at 2
+// and 8 L/min; all 50 g/min, size-independent speeds), each with gas.model
+// none and jets (argon, Schiller-Naumann: the keys' defaults), each without a
+// work piece and with a rebounding one at 13 mm (substrate.* below). The four
+// runs of a point share one seed, derived from the base seed and the point's
+// values, so that their differences are the gas's and the wall's, paired over
+// one stream of grains. Every run writes contacts.csv and crossings.csv (and
+// substrate.csv with the wall): the per-grain files the split into collided
+// and never-collided grains is computed from. The campaign's axes are those
+// five keys (campaign.json); the runs are named <point>.gas_<model>.<open|wall13>.
+Campaign gas_campaign(const toml::table& base);
+std::vector<NamedCase> gas_runs(const toml::table& base);
+inline constexpr double gas_study_wall_standoff_mm = 13.0;
+inline constexpr double gas_study_melt_pool_mm = 1.0;
 
 // How a campaign's directory was filled by this invocation.
 struct CampaignTiming {

@@ -44,6 +44,19 @@ void write_meta(const ReproduceOptions& o, const model::Case& base_case, const s
 
 }  // namespace
 
+namespace {
+// Named runs into OUT/<campaign>/<run>, then its campaign.json with the timing.
+void run_named_campaign(const ReproduceOptions& o, const Campaign& campaign, const std::vector<NamedCase>& runs) {
+    const auto runs_start = std::chrono::steady_clock::now();
+    if (o.on_campaign) o.on_campaign(campaign.title, static_cast<std::int64_t>(runs.size()));
+    const std::int64_t computed = run_named_cases(runs, o.out_dir / campaign.name, o.threads);
+    if (o.on_campaign_done) o.on_campaign_done();
+    write_campaign_json(campaign, runs, o.out_dir / campaign.name,
+                        {std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count(), computed,
+                         static_cast<std::int64_t>(runs.size()) - computed});
+}
+}  // namespace
+
 std::int64_t run_named_cases(const std::vector<NamedCase>& cases, const std::filesystem::path& dir, int threads) {
     std::vector<const NamedCase*> todo;
     for (const NamedCase& n : cases)
@@ -98,16 +111,12 @@ ReproduceOutcome reproduce_paper(const ReproduceOptions& o) {
     }
     // Figs. 7-8: three runs with density samples and every contact.
     if (has(o.figures, 7) || has(o.figures, 8)) {
-        const auto runs_start = std::chrono::steady_clock::now();
-        const Campaign campaign = density_campaign(o.base, o.density_interval_us);
-        const auto runs = density_runs(o.base, o.density_interval_us);
-        if (o.on_campaign) o.on_campaign(campaign.title, static_cast<std::int64_t>(runs.size()));
-        const std::int64_t computed = run_named_cases(runs, o.out_dir / campaign.name, o.threads);
-        if (o.on_campaign_done) o.on_campaign_done();
-        write_campaign_json(campaign, runs, o.out_dir / campaign.name,
-                            {std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count(),
-                             computed, static_cast<std::int64_t>(runs.size()) - computed});
+        run_named_campaign(o, density_campaign(o.base, o.density_interval_us),
+                           density_runs(o.base, o.density_interval_us));
     }
+    // The gas study: run directories, for the per-grain files its split needs.
+    if (std::find(o.studies.begin(), o.studies.end(), "gas") != o.studies.end())
+        run_named_campaign(o, gas_campaign(o.base), gas_runs(o.base));
     outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_meta(o, base_case, reach, outcome.wall_seconds);
     return outcome;
