@@ -163,7 +163,8 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--out", a->out_dir, "Output directory")->capture_default_str()->type_name("DIR");
     cmd->add_option("--grains", a->grains, "Grains per run, 1 to 100000000")->capture_default_str()->type_name("N");
     cmd->add_option("--figures", a->figures, "Which figures, e.g. 4,8")->capture_default_str();
-    cmd->add_option("--studies", a->studies, "Which studies beyond the paper: workplane, batch_size, models, gas (not in the default), or none")
+    cmd->add_option("--studies", a->studies,
+                    "Which studies beyond the paper: workplane, batch_size, models, gas (not in the default), or none")
         ->capture_default_str();
     cmd->add_option("--set", a->sets, "Override a case key in every run, e.g. process.insertion=poisson")
         ->type_name("KEY=VALUE")

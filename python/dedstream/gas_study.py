@@ -443,12 +443,21 @@ def paired_count(changes):
     return (sum(abs(ch.delta) > SIGNIFICANT_SE * ch.paired_se for ch in chs), sum(ch.beyond for ch in chs), len(chs))
 
 
+def grains_phrase(runs):
+    """'10 000 grains per open run, 2 000 per run with the wall' (the study runs the wall with fewer)."""
+    def of(substrate):
+        g = sorted({r.grains for r in runs if r.substrate == substrate})
+        return "–".join(thousands(x) for x in (g[:1] + g[-1:] if len(g) > 1 else g)) if g else None
+    parts = [f"{of(OPEN)} grains per open run" if of(OPEN) else None,
+             f"{of(WALL)} per run with the wall" if of(WALL) else None]
+    return ", ".join(p for p in parts if p)
+
+
 def gas_section(c):
     """report.md's section of the gas study (lines)."""
     runs = gas_runs(c)
     changes = gas_changes(runs)
     points = list(dict.fromkeys(r.point for r in runs))
-    grains = sorted({r.grains for r in runs})
     sig = [ch for ch in changes if ch.beyond]
     counts = group_counts(changes)
     n_paired, n_comb, n_boot = paired_count(changes)
@@ -458,7 +467,7 @@ def gas_section(c):
     run_seconds = sum(r.wall_seconds for r in runs if math.isfinite(r.wall_seconds))
     gas_seconds = sum(r.wall_seconds for r in runs if r.gas == JETS and math.isfinite(r.wall_seconds))
     L = ["## The carrier gas the paper leaves out (gas/)", "",
-         f"{len(runs)} runs ({', '.join(thousands(g) for g in grains)} grains each): the Fig. 7/8 cases (4 L/min, "
+         f"{len(runs)} runs ({grains_phrase(runs)}): the Fig. 7/8 cases (4 L/min, "
          "15 µm, no / medium / strong dispersion) and the Fig. 4 corners (medium dispersion, r_p = 15 and 75 µm at 2 "
          "and 8 L/min), all 50 g/min with size-independent speeds, each without gas and with the outlets' jets "
          f"(gas.model = jets: {base.get('gas.species', 'argon')}, {base.get('gas.drag', 'schiller_naumann')} drag), "

@@ -124,6 +124,7 @@ def test_the_section_counts_what_gas_changes_beyond_three_standard_errors(campai
     assert ("- d86 at 20 mm [mm], never-collided grains (open): beyond 3 SE at 2 of 2 points (all Δ < 0; "
             "-0.825 to -0.825; at Fig. 7/8, medium, 2 L/min, 75 µm).") in text
     assert "| collided fraction within 13 mm | 0.0500 ± 0.0487 |" in text     # the values without gas
+    assert "8 runs (40 grains per open run, 40 per run with the wall)" in text
 
 
 def test_the_figure_fills_what_exceeds_three_standard_errors_and_its_legends_cover_no_data(campaign):

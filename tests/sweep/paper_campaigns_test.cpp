@@ -334,9 +334,8 @@ TEST(PaperCampaigns, GasStudyRunsEveryPointUnderBothGasesWithAndWithoutTheWall) 
         const char* point;
         double dispersion_deg, flux_l_min, radius_um;
     };
-    const Want points[] = {{"fig78_none", 0, 4, 15},        {"fig78_medium", 5, 4, 15},
-                           {"fig78_strong", 10, 4, 15},     {"fig4_2lmin_15um", 5, 2, 15},
-                           {"fig4_2lmin_75um", 5, 2, 75},   {"fig4_8lmin_15um", 5, 8, 15},
+    const Want points[] = {{"fig78_none", 0, 4, 15},      {"fig78_medium", 5, 4, 15},    {"fig78_strong", 10, 4, 15},
+                           {"fig4_2lmin_15um", 5, 2, 15}, {"fig4_2lmin_75um", 5, 2, 75}, {"fig4_8lmin_15um", 5, 8, 15},
                            {"fig4_8lmin_75um", 5, 8, 75}};
     ASSERT_EQ(runs.size(), 7u * 4);
     std::set<std::uint64_t> seeds;
@@ -354,7 +353,7 @@ TEST(PaperCampaigns, GasStudyRunsEveryPointUnderBothGasesWithAndWithoutTheWall) 
         EXPECT_DOUBLE_EQ(k.process.deposition_rate_kg_s / units::gram_per_min, 50.0);
         EXPECT_EQ(k.process.speed_model, model::SpeedModel::size_independent);
         EXPECT_TRUE(k.contact.enabled);
-        EXPECT_EQ(k.powder.grains, 500);
+        EXPECT_EQ(k.powder.grains, wall ? 100 : 500);  // the wall runs: a fifth of the grains
         EXPECT_EQ(k.gas.model, jets ? model::GasModel::jets : model::GasModel::none);
         EXPECT_EQ(k.gas.drag, model::DragLaw::schiller_naumann);
         EXPECT_DOUBLE_EQ(k.substrate.standoff_m / units::mm, wall ? 13.0 : 0.0);

@@ -83,16 +83,15 @@ def draw(c, runs, changes):
         axs[k].set_title(f"({style.letters(len(spec))[k]}) {title}", loc="left", fontsize=8)
         axs[k].set_ylabel(ylabel, fontsize=8)
     n_sig = sum(ch.beyond for ch in changes)
-    grains = sorted({r.grains for r in runs})
     style.add_caption(figure, f"dedstream: jets (gas.model = jets, {c.base.get('gas.species', 'argon')}, "
-                      f"{c.base.get('gas.drag', 'schiller_naumann')} drag) minus no gas, G = "
-                      f"{', '.join(style.thousands(g) for g in grains)} grains per run, one seed per point shared by "
-                      "its runs; 50 g/min, size-independent speeds; wall: a rebounding work piece (e = "
+                      f"{c.base.get('gas.drag', 'schiller_naumann')} drag) minus no gas, {gs.grains_phrase(runs)}, one "
+                      "seed per point shared by its runs; 50 g/min, size-independent speeds; wall: a rebounding work piece (e = "
                       f"{style.fmt_g(c.base.get('substrate.restitution'))}, μ = "
                       f"{style.fmt_g(c.base.get('substrate.friction'))}, melt pool "
                       f"{style.fmt_g(c.base.get('substrate.melt_pool_diameter_mm'))} mm). Collided: a contact at "
                       "z ≤ the plane. Filled markers: |Δ| > "
-                      f"{style.fmt_g(gs.SIGNIFICANT_SE)} SE ({n_sig} of {len(changes)} differences in the table). "
+                      f"{style.fmt_g(gs.SIGNIFICANT_SE)} SE ({n_sig} of {len(changes)} differences in the table), open "
+                      "markers within it. "
                       + style.error_bar_sentence(figure, drawn, MARKER_PT,
                                                  formula="of Δ, √(SE² + SE_ref²) (bootstrap over grains for d86 "
                                                          "and η)"))

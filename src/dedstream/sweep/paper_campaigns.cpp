@@ -414,9 +414,9 @@ struct GasStudyPoint {
 // The Fig. 7/8 cases (4 L/min, 15 um, three dispersions), then the corners of
 // Fig. 4's grid at medium dispersion (r = 15 and 75 um at 2 and 8 L/min).
 std::vector<GasStudyPoint> gas_study_points() {
-    return {{"fig78_none", "none", 4, 15},           {"fig78_medium", "medium", 4, 15},
-            {"fig78_strong", "strong", 4, 15},       {"fig4_2lmin_15um", "medium", 2, 15},
-            {"fig4_2lmin_75um", "medium", 2, 75},    {"fig4_8lmin_15um", "medium", 8, 15},
+    return {{"fig78_none", "none", 4, 15},        {"fig78_medium", "medium", 4, 15},
+            {"fig78_strong", "strong", 4, 15},    {"fig4_2lmin_15um", "medium", 2, 15},
+            {"fig4_2lmin_75um", "medium", 2, 75}, {"fig4_8lmin_15um", "medium", 8, 15},
             {"fig4_8lmin_75um", "medium", 8, 75}};
 }
 
@@ -424,8 +424,10 @@ constexpr const char* gas_point_keys[] = {"process.dispersion", "process.carrier
 }  // namespace
 
 Campaign gas_campaign(const toml::table& base) {
-    Campaign c{"gas", "The carrier gas the paper leaves out: no gas against jets, without and with a work piece",
-               {base, {}}, {}};
+    Campaign c{"gas",
+               "The carrier gas the paper leaves out: no gas against jets, without and with a work piece",
+               {base, {}},
+               {}};
     set(c.spec.base, "process.speed_model", toml::value<std::string>("size-independent"));
     set(c.spec.base, "process.deposition_rate_g_min", toml::value<std::int64_t>(50));
     set(c.spec.base, "contact.enabled", toml::value<bool>(true));
@@ -447,13 +449,16 @@ Campaign gas_campaign(const toml::table& base) {
 
 std::vector<NamedCase> gas_runs(const toml::table& base) {
     const Campaign c = gas_campaign(base);
-    const std::uint64_t base_seed = io::build_case(c.spec.base).run.seed;
+    const model::Case base_case = io::build_case(c.spec.base);
+    const std::uint64_t base_seed = base_case.run.seed;
+    const std::int64_t grains = base_case.powder.grains;
     std::vector<NamedCase> out;
     for (const GasStudyPoint& p : gas_study_points()) {
-        const std::vector<std::pair<std::string, std::string>> point_values = {
-            {gas_point_keys[0], p.dispersion},
-            {gas_point_keys[1], std::to_string(p.flux_l_min)},
-            {gas_point_keys[2], std::to_string(p.radius_um)}};
+        const std::vector<std::pair<std::string, std::string>> point_values = {{gas_point_keys[0], p.dispersion},
+                                                                               {gas_point_keys[1],
+                                                                                std::to_string(p.flux_l_min)},
+                                                                               {gas_point_keys[2],
+                                                                                std::to_string(p.radius_um)}};
         toml::table t = c.spec.base;
         set(t, gas_point_keys[0], toml::value<std::string>(p.dispersion));
         set(t, gas_point_keys[1], toml::value<std::int64_t>(p.flux_l_min));
@@ -465,14 +470,19 @@ std::vector<NamedCase> gas_runs(const toml::table& base) {
                 toml::table r = t;
                 set(r, "gas.model", toml::value<std::string>(gas));
                 set(r, "substrate.standoff_mm", toml::value<double>(wall ? gas_study_wall_standoff_mm : 0.0));
-                if (wall) set(r, "observe.outputs", toml::array{"contacts", "crossings", "substrate"});
+                if (wall) {
+                    set(r, "observe.outputs", toml::array{"contacts", "crossings", "substrate"});
+                    set(r, "powder.grains", toml::value<std::int64_t>(gas_study_wall_grains(grains)));
+                }
                 const std::string wall_name = wall ? "wall13" : "open";
-                NamedCase run{fmt::format("{}.gas_{}.{}", p.name, gas, wall_name), point_values, io::build_case(r),
+                NamedCase run{fmt::format("{}.gas_{}.{}", p.name, gas, wall_name),
+                              point_values,
+                              io::build_case(r),
                               {{"point", p.name}, {"gas", gas}, {"substrate", wall_name}}};
                 run.values.emplace_back("gas.model", gas);
-                run.values.emplace_back("substrate.standoff_mm", wall ? value_text(toml::value<double>(
-                                                                            gas_study_wall_standoff_mm))
-                                                                      : value_text(toml::value<std::int64_t>(0)));
+                run.values.emplace_back("substrate.standoff_mm",
+                                        wall ? value_text(toml::value<double>(gas_study_wall_standoff_mm))
+                                             : value_text(toml::value<std::int64_t>(0)));
                 const engines::RunDemand demand = engines::demand_of_case(run.case_);
                 engines::require_feasible(run.case_, demand, engines::estimate_cost(run.case_, demand, true),
                                           engines::this_machine());

@@ -104,6 +104,11 @@ std::vector<NamedCase> density_runs(const toml::table& base, double sample_inter
 // five keys (campaign.json); the runs are named <point>.gas_<model>.<open|wall13>.
 Campaign gas_campaign(const toml::table& base);
 std::vector<NamedCase> gas_runs(const toml::table& base);
+// The runs with the wall insert a fifth of the grains (at least one): with
+// jets a rebounding grain is blown back onto the wall again and again, and
+// such a run costs many times its open run (README: the cost). Both gases of a
+// point see the same grains, so the pair stays paired.
+constexpr std::int64_t gas_study_wall_grains(std::int64_t grains) { return grains / 5 > 0 ? grains / 5 : 1; }
 inline constexpr double gas_study_wall_standoff_mm = 13.0;
 inline constexpr double gas_study_melt_pool_mm = 1.0;
 
