@@ -66,7 +66,8 @@ def test_the_split_measures_are_the_work_planes_definitions_over_each_group(camp
     # bootstrap SEs: finite, and of the size of the binomial one for η
     se = v[gs.GasMeasure("eta", 13.0, "all")][1]
     p = np.mean(x_mm <= 0.5)
-    assert 0.6 * math.sqrt(p * (1 - p) / synthetic.GAS_GRAINS) < se < 1.4 * math.sqrt(p * (1 - p) / synthetic.GAS_GRAINS)
+    binomial = math.sqrt(p * (1 - p) / synthetic.GAS_GRAINS)
+    assert 0.6 * binomial < se < 1.4 * binomial
 
 
 def test_the_wall_runs_split_the_rebound_angles_by_the_wall_rebounded_grains(campaign):

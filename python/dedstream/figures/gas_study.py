@@ -85,7 +85,8 @@ def draw(c, runs, changes):
     n_sig = sum(ch.beyond for ch in changes)
     style.add_caption(figure, f"dedstream: jets (gas.model = jets, {c.base.get('gas.species', 'argon')}, "
                       f"{c.base.get('gas.drag', 'schiller_naumann')} drag) minus no gas, {gs.grains_phrase(runs)}, one "
-                      "seed per point shared by its runs; 50 g/min, size-independent speeds; wall: a rebounding work piece (e = "
+                      "seed per point shared by its runs; 50 g/min, size-independent speeds; wall: a rebounding work "
+                      "piece (e = "
                       f"{style.fmt_g(c.base.get('substrate.restitution'))}, μ = "
                       f"{style.fmt_g(c.base.get('substrate.friction'))}, melt pool "
                       f"{style.fmt_g(c.base.get('substrate.melt_pool_diameter_mm'))} mm). Collided: a contact at "
