@@ -3,17 +3,21 @@
 // reference engine with the same gas on fewer grains (its cost per grain
 // scaled up), and a long run with the jets.
 //
-//   build/bench/gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--work-plane]
+//   build/bench/gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point densest|default]
+//                        [--only densest|default] [--gas none,jets,uniform] [--repeats R] [--work-plane]
 //
-// Part 1: per case and gas, the fast engine's wall time (median of three),
-// events per grain, the collided fractions, the ratio to the same case without
-// gas, and the reference engine's time on M grains scaled to N (its cost is
-// linear in the grains: every grain is stepped every step) with the speed-up.
-// Part 2: the default case with the jets at L grains (default 10^6): wall
-// time, microseconds per grain and the process's peak resident memory.
-// Engines alone unless --work-plane (then the work plane, caustic and steady
-// state are measured too, as `dedstream run` does).
+// Part 1: per case and gas, the fast engine's CPU time (user + sys of the
+// process over the run, median of R = 3: on a shared machine wall time
+// measures the neighbours), its wall time, events per grain, the collided
+// fractions, the ratio to the same case without gas, and the reference
+// engine's CPU time on M grains scaled to N (its cost is linear in the
+// grains: every grain is stepped every step; M = 0 skips it) with the
+// speed-up. Part 2: one case with the jets at L grains (default 10^6, the
+// default case): CPU and wall time, microseconds per grain and the process's
+// peak resident memory. Engines alone unless --work-plane (then the work
+// plane, caustic and steady state are measured too, as `dedstream run` does).
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -30,6 +34,7 @@ using namespace dedstream;
 namespace {
 
 struct Point {
+    const char* key;
     const char* label;
     double gas_l_min;
 };
@@ -46,21 +51,35 @@ model::Case make_case(const Point& p, model::GasModel gas, std::int64_t grains, 
 
 bool with_work_plane = false;
 
-RunResult run(const model::Case& c) {
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Timed {
+    RunResult result;
+    double cpu_s = 0.0, wall_s = 0.0;
+};
+
+Timed run(const model::Case& c) {
     RunOptions o;
     o.keep_contacts = false;
     o.work_plane = with_work_plane;
-    return run_case(c, o);
+    const double cpu0 = cpu_seconds();
+    Timed t;
+    t.result = run_case(c, o);
+    t.cpu_s = cpu_seconds() - cpu0;
+    t.wall_s = t.result.wall_seconds;
+    return t;
 }
 
-double median_wall(const model::Case& c, int repeats, RunResult& last) {
-    std::vector<double> walls;
-    for (int k = 0; k < repeats; ++k) {
-        last = run(c);
-        walls.push_back(last.wall_seconds);
-    }
-    std::sort(walls.begin(), walls.end());
-    return walls[walls.size() / 2];
+// The run with the median CPU time of `repeats`.
+Timed median_run(const model::Case& c, int repeats) {
+    std::vector<Timed> runs;
+    for (int k = 0; k < repeats; ++k) runs.push_back(run(c));
+    std::sort(runs.begin(), runs.end(), [](const Timed& a, const Timed& b) { return a.cpu_s < b.cpu_s; });
+    return runs[runs.size() / 2];
 }
 
 double peak_rss_mib() {
@@ -83,10 +102,20 @@ const char* name(model::GasModel g) {
 
 int main(int argc, char** argv) {
     std::int64_t grains = 10000, reference_grains = 200, long_grains = 1000000;
+    std::string only, gas_list = "none,jets,uniform", long_point = "default";
+    int repeats = 3;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--grains" && i + 1 < argc)
             grains = std::atoll(argv[++i]);
+        else if (a == "--only" && i + 1 < argc)
+            only = argv[++i];
+        else if (a == "--gas" && i + 1 < argc)
+            gas_list = argv[++i];
+        else if (a == "--long-point" && i + 1 < argc)
+            long_point = argv[++i];
+        else if (a == "--repeats" && i + 1 < argc)
+            repeats = std::max(1, std::atoi(argv[++i]));
         else if (a == "--reference-grains" && i + 1 < argc)
             reference_grains = std::atoll(argv[++i]);
         else if (a == "--long-grains" && i + 1 < argc)
@@ -95,44 +124,58 @@ int main(int argc, char** argv) {
             with_work_plane = true;
         else {
             std::fprintf(stderr,
-                         "usage: gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--work-plane]\n");
+                         "usage: gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point "
+                         "densest|default] [--only densest|default] [--gas none,jets,uniform] [--repeats R] "
+                         "[--work-plane]\n");
             return 2;
         }
     }
-    const std::vector<Point> points = {{"densest: 2 L/min, 15 um, 50 g/min", 2},
-                                       {"default: 4 L/min, 15 um, 50 g/min", 4}};
-    const model::GasModel gases[] = {model::GasModel::none, model::GasModel::jets, model::GasModel::uniform};
+    const std::vector<Point> all_points = {{"densest", "densest: 2 L/min, 15 um, 50 g/min", 2},
+                                           {"default", "default: 4 L/min, 15 um, 50 g/min", 4}};
+    std::vector<Point> points;
+    for (const Point& p : all_points)
+        if (only.empty() || only == p.key) points.push_back(p);
+    std::vector<model::GasModel> gases;
+    for (model::GasModel g : {model::GasModel::none, model::GasModel::jets, model::GasModel::uniform})
+        if (gas_list.find(name(g)) != std::string::npos) gases.push_back(g);
+    if (gas_list.find("none") == std::string::npos) gases.insert(gases.begin(), model::GasModel::none);
 
     std::printf("Part 1: gas drag in the fast engine, %lld grains%s; reference on %lld grains, scaled\n",
                 static_cast<long long>(grains), with_work_plane ? ", with the work plane" : " (engines alone)",
                 static_cast<long long>(reference_grains));
-    std::printf("%-34s %-8s %9s %9s %8s %8s %9s %12s %9s\n", "case", "gas", "fast s", "ev/grain", "f13", "f20",
-                "x no gas", "ref s scaled", "speed-up");
+    std::printf("%-34s %-8s %9s %9s %9s %8s %8s %9s %12s %9s\n", "case", "gas", "fast cpu", "wall s", "ev/grain", "f13",
+                "f20", "x no gas", "ref cpu/scal", "speed-up");
     for (const Point& p : points) {
         double no_gas = 0.0;
         for (model::GasModel gas : gases) {
-            RunResult fast;
-            const double wall = median_wall(make_case(p, gas, grains, model::EngineKind::fast), 3, fast);
-            if (gas == model::GasModel::none) no_gas = wall;
-            const RunResult ref = run(make_case(p, gas, reference_grains, model::EngineKind::reference));
-            const double ref_scaled =
-                ref.wall_seconds * static_cast<double>(grains) / static_cast<double>(reference_grains);
-            std::printf("%-34s %-8s %9.3f %9.1f %8.4f %8.4f %8.2fx %12.1f %8.0fx\n", p.label, name(gas), wall,
-                        static_cast<double>(fast.stats.events) / static_cast<double>(grains),
-                        fast.standoffs[0].fraction, fast.standoffs[1].fraction, wall / no_gas, ref_scaled,
-                        ref_scaled / wall);
+            const Timed fast = median_run(make_case(p, gas, grains, model::EngineKind::fast), repeats);
+            if (gas == model::GasModel::none) no_gas = fast.cpu_s;
+            double ref_scaled = 0.0;
+            if (reference_grains > 0) {
+                const Timed ref = run(make_case(p, gas, reference_grains, model::EngineKind::reference));
+                ref_scaled = ref.cpu_s * static_cast<double>(grains) / static_cast<double>(reference_grains);
+            }
+            std::printf("%-34s %-8s %9.3f %9.3f %9.1f %8.4f %8.4f %8.2fx %12.1f %8.0fx\n", p.label, name(gas),
+                        fast.cpu_s, fast.wall_s,
+                        static_cast<double>(fast.result.stats.events) / static_cast<double>(grains),
+                        fast.result.standoffs[0].fraction, fast.result.standoffs[1].fraction, fast.cpu_s / no_gas,
+                        ref_scaled, ref_scaled / fast.cpu_s);
             std::fflush(stdout);
         }
     }
 
     if (long_grains > 0) {
-        std::printf("\nPart 2: the default case with the jets, %lld grains (fast engine)\n",
+        const Point& p = long_point == "densest" ? all_points[0] : all_points[1];
+        std::printf("\nPart 2: %s with the jets, %lld grains (fast engine)\n", p.label,
                     static_cast<long long>(long_grains));
-        const RunResult r = run(make_case(points[1], model::GasModel::jets, long_grains, model::EngineKind::fast));
-        std::printf("wall %.1f s, %.2f us per grain, %.1f events per grain, f13 %.4f, f20 %.4f, peak RSS %.1f MiB\n",
-                    r.wall_seconds, 1e6 * r.wall_seconds / static_cast<double>(long_grains),
-                    static_cast<double>(r.stats.events) / static_cast<double>(long_grains), r.standoffs[0].fraction,
-                    r.standoffs[1].fraction, peak_rss_mib());
+        const Timed t = run(make_case(p, model::GasModel::jets, long_grains, model::EngineKind::fast));
+        const RunResult& r = t.result;
+        std::printf(
+            "cpu %.1f s, wall %.1f s, %.2f us (cpu) per grain, %.1f events per grain, f13 %.4f, f20 %.4f, peak RSS "
+            "%.1f MiB\n",
+            t.cpu_s, t.wall_s, 1e6 * t.cpu_s / static_cast<double>(long_grains),
+            static_cast<double>(r.stats.events) / static_cast<double>(long_grains), r.standoffs[0].fraction,
+            r.standoffs[1].fraction, peak_rss_mib());
     }
     return 0;
 }

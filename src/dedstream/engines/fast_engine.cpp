@@ -104,15 +104,16 @@ private:
             if (std::abs(a[static_cast<std::size_t>(k)] - b[static_cast<std::size_t>(k)]) > 1) return false;
         return true;
     }
-    double touch_lower_bound(std::int64_t i, std::int64_t j, double t, double reach) const;
+    double touch_lower_bound(std::int64_t i, std::int64_t j, double t, double reach, double until) const;
     static double earliest_touch_under_drag(const Vec3& d, const Vec3& w, double reach,
                                             const motion::AccelerationBox& ai, const motion::AccelerationBox& aj);
     motion::CellExit leave_cell_under_drag(std::size_t i, double t_now, const Vec3& lo) const;
     // Pieces a free path under drag is integrated ahead by (a flight across
     // the default domain takes 25-100 of up to 0.1 ms): memory per grain in
-    // flight (~17 kB) against extensions, each of which predicts the grain's
-    // touches again.
-    static constexpr std::size_t path_pieces = 64;
+    // flight (~4.5 kB) and looser far bounds against extensions, each of
+    // which predicts the grain's touches again. bench/gas_cost at the densest
+    // point with the jets: 16 pieces ~1.4x faster than 64 (32: ~1.1x; 8 about as 16).
+    static constexpr std::size_t path_pieces = 16;
 
     // Grid events happen at t_k = k dt exactly, so k is recovered from the time.
     std::int64_t step_of(const Event& e) const { return std::llround(e.time / dt_); }
@@ -130,6 +131,13 @@ private:
     void make_free(std::int64_t g, double t_anchor, const Vec3& x, const Vec3& v, std::int64_t first_step);
     void predict_crossing(std::int64_t g, double t_now);
     void predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step);
+    void predict_touch_under_drag(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step, double reach);
+    void push_touch(std::int64_t i, std::int64_t j, std::int64_t k);
+    bool overlap_at_step(std::int64_t i, std::int64_t j, std::int64_t k, double reach) const;
+    // Lower bounds of a pair's touch followed along the held paths before one is queued as a check.
+    static constexpr int max_inline_checks = 16;
+    // Stretches of the two paths' pieces the relative-acceleration bound gathers (at most).
+    static constexpr int max_relative_stretches = 4;
     void join_stepper(std::int64_t g, std::int64_t k);
     void ensure_step_scheduled(std::int64_t k);
     void release_free_grains_after_step();
@@ -388,7 +396,9 @@ void FastRun::on_renew(const Event& e) {
 // c of the box its x'' keeps to from now to its horizon) by at most
 // |half extent| s^2 / 2, so the pair's separation departs from the line
 // d + w s by at most A s^2 / 2, A = |c_j - c_i| + |h_i + h_j|.
-double FastRun::touch_lower_bound(std::int64_t i, std::int64_t j, double t, double reach) const {
+// Bounds beyond `until` (the pair's nearer horizon or exit) are not needed
+// exactly: most pairs are done with the first, cheapest one.
+double FastRun::touch_lower_bound(std::int64_t i, std::int64_t j, double t, double reach, double until) const {
     const motion::DragPath& pi = path_[static_cast<std::size_t>(i)];
     const motion::DragPath& pj = path_[static_cast<std::size_t>(j)];
     const std::size_t ki = pi.index_at(t), kj = pj.index_at(t);
@@ -399,9 +409,33 @@ double FastRun::touch_lower_bound(std::int64_t i, std::int64_t j, double t, doub
     // little over a few pieces) over the near pieces only: both are bounds,
     // the later one holds.
     const double far = earliest_touch_under_drag(d, w, reach, pi.ahead(ki), pj.ahead(kj));
+    if (!(t + far < until)) return far;
     const double near_end = std::min(pi.near_end_s(ki), pj.near_end_s(kj)) - t;
     const double near = earliest_touch_under_drag(d, w, reach, pi.near(ki), pj.near(kj));
-    return std::max(far, std::min(near, near_end));
+    double bound = std::max(far, std::min(near, near_end));
+    // And (tighter) from the hull of the pair's relative acceleration over
+    // the stretches both paths' pieces cover from t on, gathered over 1, 2,
+    // 4, ... of them: the curving two neighbours share (the same gas, nearly
+    // the same velocity) cancels there. Each is a bound up to its stretch's end.
+    static const motion::AccelerationBox zero{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+    motion::AccelerationBox relative;
+    std::size_t pa = ki, qa = kj;
+    double from = t;
+    for (int stretches = 1, level = 1; stretches <= max_relative_stretches; ++stretches) {
+        const double to = std::min(pi.piece(pa).t1(), pj.piece(qa).t1());
+        if (!(to > from)) break;
+        relative.include(drag_->relative_acceleration_box(pi.piece(pa), pj.piece(qa), from, to));
+        if (stretches == level) {
+            const double s = earliest_touch_under_drag(d, w, reach, zero, relative);
+            bound = std::max(bound, std::min(s, to - t));
+            if (s < to - t || !(t + bound < until)) break;  // a longer stretch only widens the box
+            level *= 2;
+        }
+        if (pi.piece(pa).t1() == to && ++pa == pi.size()) break;
+        if (pj.piece(qa).t1() == to && ++qa == pj.size()) break;
+        from = to;
+    }
+    return bound;
 }
 
 // No touch before this. |d + w s| is convex in s, so it stays above its
@@ -479,28 +513,54 @@ void FastRun::on_cross(const Event& e) {
 void FastRun::predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
     if (!case_.contact.enabled) return;  // grains pass through each other: nothing to predict
     const double reach = radius_[static_cast<std::size_t>(i)] + radius_[static_cast<std::size_t>(j)];
-    const double s = drag_ ? touch_lower_bound(i, j, t_now, reach)
-                           : law_.touch_after(flight_[static_cast<std::size_t>(i)],
-                                              flight_[static_cast<std::size_t>(j)], t_now, reach);
+    if (drag_) return predict_touch_under_drag(i, j, t_now, first_step, reach);
+    const double s =
+        law_.touch_after(flight_[static_cast<std::size_t>(i)], flight_[static_cast<std::size_t>(j)], t_now, reach);
     if (s < 0.0) return;
-    // Under drag the bound holds up to the nearer horizon, whose extension
-    // predicts again; and a bound beyond either exit (a pair that drifts
-    // apart slowly can get one of 1e9 s) is no touch, checked before it
-    // meets the step grid.
-    if (drag_) {
-        const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
-        const double until = std::min({path_[ui].horizon_s(), path_[uj].horizon_s(), step_time(exit_step_[ui], dt_),
-                                       step_time(exit_step_[uj], dt_)});
-        if (!(t_now + s < until)) return;
-    }
-    // Overlap is seen at the first step after the touch (at once if they overlap
-    // now); with drag s is a lower bound, re-checked at its step.
-    const std::int64_t k = s == 0.0 ? first_step
-                           : drag_  ? std::max(first_step, first_step_at_or_after(t_now + s, dt_))
-                                    : std::max(first_step, first_step_after(t_now + s, dt_));
+    // Overlap is seen at the first step after the touch (at once if they overlap now).
+    const std::int64_t k = s == 0.0 ? first_step : std::max(first_step, first_step_after(t_now + s, dt_));
     if (k >= std::min(exit_step_[static_cast<std::size_t>(i)], exit_step_[static_cast<std::size_t>(j)])) return;
+    push_touch(i, j, k);
+}
+
+void FastRun::push_touch(std::int64_t i, std::int64_t j, std::int64_t k) {
     queue_.push(make_event(EventKind::touch, step_time(k, dt_), i, j, counter_[static_cast<std::size_t>(i)],
                            counter_[static_cast<std::size_t>(j)]));
+}
+
+bool FastRun::overlap_at_step(std::int64_t i, std::int64_t j, std::int64_t k, double reach) const {
+    const double t = step_time(k, dt_);
+    const Vec3 d = position(static_cast<std::size_t>(j), t) - position(static_cast<std::size_t>(i), t);
+    return norm2(d) < reach * reach;
+}
+
+// Under drag a prediction is a lower bound s (no touch before t + s), to be
+// checked at the first step at or after t + s: the pair overlaps there (the
+// touch) or it does not, and the bound is taken again from that step. The
+// paths are held up to their horizons, so these checks are made here, along
+// them, rather than each queued as an event (most find the pair apart): only
+// the step of the first overlap is queued, or, after max_inline_checks
+// bounds (a pair that grazes for long), a check as before (on_touch). A bound
+// beyond the pair's nearer horizon is not followed (the renewal predicts
+// again), nor one beyond either exit (a pair that drifts apart slowly can get
+// one of 1e9 s), which is no touch.
+void FastRun::predict_touch_under_drag(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step,
+                                       double reach) {
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    const std::int64_t k_exit = std::min(exit_step_[ui], exit_step_[uj]);
+    const double until = std::min(
+        {path_[ui].horizon_s(), path_[uj].horizon_s(), step_time(exit_step_[ui], dt_), step_time(exit_step_[uj], dt_)});
+    double t = t_now;
+    std::int64_t k_from = first_step;
+    for (int checks = 0;; ++checks) {
+        const double s = touch_lower_bound(i, j, t, reach, until);
+        if (!(t + s < until)) return;
+        const std::int64_t k = s == 0.0 ? k_from : std::max(k_from, first_step_at_or_after(t + s, dt_));
+        if (k >= k_exit) return;
+        if (checks == max_inline_checks || overlap_at_step(i, j, k, reach)) return push_touch(i, j, k);
+        t = step_time(k, dt_);
+        k_from = k + 1;
+    }
 }
 
 void FastRun::on_exit(const Event& e) {
@@ -521,7 +581,7 @@ void FastRun::on_touch(const Event& e) {
         const double reach = radius_[static_cast<std::size_t>(e.a)] + radius_[static_cast<std::size_t>(e.b)];
         const Vec3 d =
             position(static_cast<std::size_t>(e.b), e.time) - position(static_cast<std::size_t>(e.a), e.time);
-        if (norm2(d) >= reach * reach) {
+        if (norm2(d) >= reach * reach) {  // a check left queued by predict_touch_under_drag
             // Out of each other's cells: a crossing that brings them back predicts again.
             if (adjacent(e.a, e.b)) predict_touch(e.a, e.b, e.time, step_of(e) + 1);
             return;

@@ -321,23 +321,65 @@ AccelerationBox DragFlightLaw::acceleration_box(const DragPiece& p) const {
     return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
 }
 
+namespace {
+// Piece p's x'' on [ta, tb] as a cubic in u in [0, 1] (t = ta + (tb - ta) u),
+// power coefficients e[axis][k]; `size` gathers |terms| for the round-off slack.
+void acceleration_on(const DragPiece& p, double ta, double tb, double e[3][4], double size[3]) {
+    const double scale = 1.0 / (p.h * p.h), sa = (ta - p.t0) / p.h, L = (tb - ta) / p.h;
+    for (int k = 0; k < 3; ++k) {
+        const double* c = p.c[k];
+        const double a0 = 2.0 * c[2], a1 = 6.0 * c[3], a2 = 12.0 * c[4], a3 = 20.0 * c[5];
+        e[k][0] = (a0 + sa * (a1 + sa * (a2 + sa * a3))) * scale;
+        e[k][1] = (a1 + sa * (2.0 * a2 + sa * 3.0 * a3)) * L * scale;
+        e[k][2] = (a2 + sa * 3.0 * a3) * L * L * scale;
+        e[k][3] = a3 * L * L * L * scale;
+        size[k] += (std::abs(a0) + std::abs(a1) + std::abs(a2) + std::abs(a3)) * scale * (1.0 + std::abs(sa) + L) *
+                   (1.0 + std::abs(sa) + L) * (1.0 + std::abs(sa) + L);
+    }
+}
+}  // namespace
+
+AccelerationBox DragFlightLaw::relative_acceleration_box(const DragPiece& p, const DragPiece& q, double ta,
+                                                         double tb) const {
+    double ep[3][4], eq[3][4], size[3] = {0.0, 0.0, 0.0};
+    acceleration_on(p, ta, tb, ep, size);
+    acceleration_on(q, ta, tb, eq, size);
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        double e[4];
+        for (int i = 0; i < 4; ++i) e[i] = eq[k][i] - ep[k][i];
+        const double b[4] = {e[0], e[0] + e[1] / 3.0, e[0] + 2.0 * e[1] / 3.0 + e[2] / 3.0, e[0] + e[1] + e[2] + e[3]};
+        const auto [mn, mx] = std::minmax_element(b, b + 4);
+        // Outward by a relative 1e-12 of the terms (and 1e-9 m/s2), as acceleration_box.
+        const double slack = 1e-12 * size[k] + 1e-9;
+        lo[k] = *mn - slack;
+        hi[k] = *mx + slack;
+    }
+    return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+}
+
 void DragPath::plan(const DragFlightLaw& law, const DragPiece& first, double t_from, const DomainBox& box,
                     std::size_t max_pieces) {
     pieces_.clear();
+    starts_.clear();
     pieces_.reserve(max_pieces);
+    starts_.reserve(max_pieces);
     exit_time_ = std::numeric_limits<double>::infinity();
     ++generation_;
     const AccelerationBox own = law.acceleration_box(first);
     pieces_.push_back({first, own, own});
+    starts_.push_back(first.t0);
     grow(law, t_from, box, max_pieces);
 }
 
 void DragPath::extend(const DragFlightLaw& law, const DomainBox& box, std::size_t max_pieces) {
     const DragPiece last = pieces_.back().piece;
     pieces_.clear();
+    starts_.clear();
     ++generation_;
     const AccelerationBox own = law.acceleration_box(last);
     pieces_.push_back({last, own, own});
+    starts_.push_back(last.t0);
     grow(law, last.t1(), box, max_pieces);
 }
 
@@ -355,6 +397,7 @@ void DragPath::grow(const DragFlightLaw& law, double t_from, const DomainBox& bo
         const DragPiece next = law.next_piece(p);
         const AccelerationBox own = law.acceleration_box(next);
         pieces_.push_back({next, own, own});
+        starts_.push_back(next.t0);
     }
     for (std::size_t k = 0; k < pieces_.size(); ++k)  // near: each piece's own box so far
         for (std::size_t j = k + 1; j < std::min(k + near_pieces, pieces_.size()); ++j)
@@ -365,17 +408,17 @@ void DragPath::grow(const DragFlightLaw& law, double t_from, const DomainBox& bo
 
 void DragPath::release() {
     std::vector<Held>().swap(pieces_);
+    std::vector<double>().swap(starts_);
     exit_time_ = std::numeric_limits<double>::infinity();
 }
 
 std::size_t DragPath::index_at(double t) const {
     // The hint's piece or the next one, else a binary search.
-    const std::size_t n = pieces_.size();
+    const std::size_t n = starts_.size();
     for (std::size_t k = hint_; k < std::min(hint_ + 2, n); ++k)
-        if (pieces_[k].piece.t0 <= t && (k + 1 == n || t < pieces_[k + 1].piece.t0)) return hint_ = k;
-    const auto after = std::upper_bound(pieces_.begin(), pieces_.end(), t,
-                                        [](double time, const Held& h) { return time < h.piece.t0; });
-    return hint_ = after == pieces_.begin() ? 0 : static_cast<std::size_t>(after - pieces_.begin()) - 1;
+        if (starts_[k] <= t && (k + 1 == n || t < starts_[k + 1])) return hint_ = k;
+    const auto after = std::upper_bound(starts_.begin(), starts_.end(), t);
+    return hint_ = after == starts_.begin() ? 0 : static_cast<std::size_t>(after - starts_.begin()) - 1;
 }
 
 double DragPath::horizon_s() const {

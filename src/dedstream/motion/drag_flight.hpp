@@ -70,6 +70,10 @@ public:
     // A box holding the piece's x'' over the whole piece: the convex hull of
     // the Bernstein coefficients of each axis's cubic, so never too small.
     AccelerationBox acceleration_box(const DragPiece& p) const;
+    // A box holding x_q'' - x_p'' over [ta, tb], a stretch both pieces cover:
+    // the hull of the difference of their cubics there, so that the curving
+    // two neighbours share (the same gas, nearly the same velocity) cancels.
+    AccelerationBox relative_acceleration_box(const DragPiece& p, const DragPiece& q, double ta, double tb) const;
     // Within the piece only: the first time from t_now (as tau, infinity if
     // not before the piece ends) at which the path leaves [lo, lo + edge) of
     // a frame drifting at `drift`, and which wall.
@@ -156,6 +160,8 @@ private:
     };
     void grow(const DragFlightLaw& law, double t_from, const DomainBox& box, std::size_t max_pieces);
     std::vector<Held> pieces_;
+    // The pieces' start times, apart: index_at searches 8 bytes a piece, not a Held's ~300.
+    std::vector<double> starts_;
     mutable std::size_t hint_ = 0;  // the last answer of index_at: times mostly come in order
     double exit_time_ = std::numeric_limits<double>::infinity();
     std::uint32_t generation_ = 0;
