@@ -180,6 +180,24 @@ TEST(FastEngineGas, NoContactIsMissedInUniformGas) {
     run_checking_no_contact_is_missed(c);
 }
 
+// The test above is weak: in a gentle uniform gas equal grains curve alike,
+// and touch bounds that ignore the curving (A / 1000, broken on purpose)
+// still pass it. Here a fast gas (15 m/s, the grains' ~7) drives 15-45 um
+// grains apart (the drag's acceleration goes as 1/r^2), so that paths curve
+// relative to each other by hundreds of m/s^2. With A / 1000 this test fails
+// (missed touches found late, deep in overlap, throw grains beyond the drag
+// law's acceleration bound); with the bounds as they are it passes.
+TEST(FastEngineGas, NoContactIsMissedInAFastUniformGasOverMixedSizes) {
+    model::Case c = gas_case(model::GasModel::uniform, 1200, model::EngineKind::fast);
+    c.process.carrier_gas_m3_s = 2 * units::litre_per_min;
+    c.gas.velocity_m_s = {1.0, -0.5, 15.0};
+    c.powder.size_distribution = model::SizeDistributionKind::lognormal;
+    c.powder.d10_m = 20 * units::um;
+    c.powder.d50_m = 32 * units::um;
+    c.powder.d90_m = 45 * units::um;
+    run_checking_no_contact_is_missed(c);
+}
+
 TEST(FastEngineGas, NoContactIsMissedInTheJets) {
     model::Case c = gas_case(model::GasModel::jets, 400, model::EngineKind::fast);
     c.process.carrier_gas_m3_s = 2 * units::litre_per_min;
