@@ -32,6 +32,27 @@ if(DEDSTREAM_MPI AND MPI_C_FOUND)
   set(DEDSTREAM_HAVE_MPI ON)
 endif()
 find_package(ZLIB REQUIRED)              # gzip-compressed gas fields (gas.field_file)
+# VTK (Debian: libvtk9-dev) for gas fields from VTK files and OpenFOAM cases (src/dedstream/gas/vtk_field.cpp,
+# the one translation unit that sees VTK's headers). AUTO: when found; ON: required; OFF: CSV fields only.
+set(DEDSTREAM_WITH_VTK AUTO CACHE STRING "Gas fields from VTK files and OpenFOAM cases: AUTO, ON or OFF")
+set_property(CACHE DEDSTREAM_WITH_VTK PROPERTY STRINGS AUTO ON OFF)
+set(DEDSTREAM_VTK_COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore IOLegacy IOXML IOGeometry)
+set(DEDSTREAM_HAVE_VTK OFF)
+if(DEDSTREAM_WITH_VTK STREQUAL "ON")
+  find_package(VTK REQUIRED COMPONENTS ${DEDSTREAM_VTK_COMPONENTS})
+  set(DEDSTREAM_HAVE_VTK ON)
+elseif(DEDSTREAM_WITH_VTK STREQUAL "AUTO")
+  find_package(VTK QUIET COMPONENTS ${DEDSTREAM_VTK_COMPONENTS})
+  set(DEDSTREAM_HAVE_VTK ${VTK_FOUND})
+elseif(NOT DEDSTREAM_WITH_VTK STREQUAL "OFF")
+  message(FATAL_ERROR "DEDSTREAM_WITH_VTK = ${DEDSTREAM_WITH_VTK} (allowed: AUTO, ON, OFF)")
+endif()
+if(DEDSTREAM_HAVE_VTK)
+  message(STATUS "dedstream: gas fields from CSV, VTK files and OpenFOAM cases (VTK ${VTK_VERSION})")
+else()
+  message(STATUS "dedstream: gas fields from CSV only (DEDSTREAM_WITH_VTK=${DEDSTREAM_WITH_VTK}; "
+                 "-DDEDSTREAM_WITH_VTK=ON with libvtk9-dev adds VTK files and OpenFOAM cases)")
+endif()
 
 # Link-time optimisation lets the event loop inline the contact and geometry
 # helpers that live in other files (measured in bench/engine_compare). Only
@@ -59,6 +80,18 @@ function(dedstream_defaults target)
                                              -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=${DEDSTREAM_SANITIZE})
   endif()
+endfunction()
+
+# One source file of a target sees VTK's headers (as system headers: their warnings are not ours); the target
+# links VTK's libraries, and no other file's compile line changes.
+function(dedstream_sees_vtk target source)
+  get_target_property(includes VTK::CommonCore INTERFACE_INCLUDE_DIRECTORIES)
+  list(TRANSFORM includes PREPEND "-isystem;")
+  set_source_files_properties(${source} TARGET_DIRECTORY ${target} PROPERTIES COMPILE_OPTIONS "${includes}"
+                              SKIP_PRECOMPILE_HEADERS ON)
+  foreach(component IN LISTS DEDSTREAM_VTK_COMPONENTS)
+    target_link_libraries(${target} PRIVATE $<LINK_ONLY:VTK::${component}>)
+  endforeach()
 endfunction()
 
 # An executable linked with LTO over the library's fat objects.

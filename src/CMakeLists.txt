@@ -1,7 +1,18 @@
 # The dedstream library: everything that knows physics lives here.
 include(GNUInstallDirs)
 file(GLOB_RECURSE DEDSTREAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dedstream/*.cpp)
+# The VTK reader or, without VTK, the error that names what this build reads (top CMakeLists.txt).
+list(FILTER DEDSTREAM_SOURCES EXCLUDE REGEX "/gas/(vtk_field|no_vtk_field)\\.cpp$")
+if(DEDSTREAM_HAVE_VTK)
+  list(APPEND DEDSTREAM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/dedstream/gas/vtk_field.cpp)
+else()
+  list(APPEND DEDSTREAM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/dedstream/gas/no_vtk_field.cpp)
+endif()
 add_library(dedstream_lib STATIC ${DEDSTREAM_SOURCES})
+if(DEDSTREAM_HAVE_VTK)
+  # Only vtk_field.cpp sees VTK's headers and definitions: the other files' compile lines stay as without VTK.
+  dedstream_sees_vtk(dedstream_lib ${CMAKE_CURRENT_SOURCE_DIR}/dedstream/gas/vtk_field.cpp)
+endif()
 # The version comes from project() in the top CMakeLists.txt, nowhere else.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/dedstream/version.hpp @ONLY)

@@ -1,6 +1,15 @@
 # One test file per library file, in the same layer folder.
 file(GLOB_RECURSE DEDSTREAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# gas/vtk_field_test.cpp writes its datasets with VTK's own writers: only in a build with VTK, and the only test
+# file that sees VTK's headers. Without VTK, gas/flows_test.cpp checks the error a VTK path gives.
+list(FILTER DEDSTREAM_TEST_SOURCES EXCLUDE REGEX "/gas/vtk_field_test\\.cpp$")
+if(DEDSTREAM_HAVE_VTK)
+  list(APPEND DEDSTREAM_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/gas/vtk_field_test.cpp)
+endif()
 add_executable(dedstream_tests ${DEDSTREAM_TEST_SOURCES})
+if(DEDSTREAM_HAVE_VTK)
+  dedstream_sees_vtk(dedstream_tests ${CMAKE_CURRENT_SOURCE_DIR}/gas/vtk_field_test.cpp)
+endif()
 target_link_libraries(dedstream_tests PRIVATE dedstream_lib GTest::gtest_main)
 target_include_directories(dedstream_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 dedstream_defaults(dedstream_tests)

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "dedstream/core/input_error.hpp"
+#include "dedstream/gas/vtk_field.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/presets.hpp"
@@ -122,5 +123,27 @@ TEST(GridFlow, ClearErrorsForBadFiles) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("does not cover the outlets"), std::string::npos);
+    }
+}
+
+// In a build without VTK a VTK file or OpenFOAM case is refused with what this build reads and how to get the
+// rest (with VTK, gas/vtk_field_test.cpp reads them).
+TEST(FieldFile, VtkPathsWithoutVtkAreAClearError) {
+    EXPECT_TRUE(gas::is_vtk_field_path("a/b.vtu"));
+    EXPECT_TRUE(gas::is_vtk_field_path("case.foam"));
+    EXPECT_TRUE(gas::is_vtk_field_path(std::filesystem::temp_directory_path().string()));  // a case directory
+    EXPECT_FALSE(gas::is_vtk_field_path("field.csv.gz"));
+    if (!gas::vtk_version().empty()) GTEST_SKIP() << "built with " << gas::vtk_version();
+    model::Case c = model::default_case();
+    c.gas.model = model::GasModel::field;
+    c.gas.field_file = "flow.vtu";
+    try {
+        gas::flow_of(c);
+        FAIL();
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        for (const char* part : {"gas.field_file = \"flow.vtu\"", "reads CSV fields only", "allowed here: a CSV",
+                                 "-DDEDSTREAM_WITH_VTK=ON", "libvtk9-dev"})
+            EXPECT_NE(m.find(part), std::string::npos) << m;
     }
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "dedstream/core/input_error.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/gas/vtk_field.hpp"
 #include "dedstream/inflow/speed.hpp"
 
 namespace dedstream::gas {
@@ -20,6 +22,56 @@ namespace dedstream::gas {
 namespace {
 double get(const Vec3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
 }  // namespace
+
+FieldAxes field_axes_of(const model::Gas& g) {
+    FieldAxes out{};
+    for (int k = 0; k < 3; ++k) {
+        const std::string& a = g.field_axes[static_cast<std::size_t>(k)];
+        out.sign[k] = a[0] == '-' ? -1.0 : 1.0;
+        out.perm[k] = a.back() - 'x';
+    }
+    return out;
+}
+
+GridData grid_in_frame(const FieldGrid& field, const model::Gas& gas) {
+    const FieldAxes a = field_axes_of(gas);
+    const double L = gas.field_length_unit_m;
+    GridData g;
+    for (int k = 0; k < 3; ++k) {
+        const auto f = static_cast<std::size_t>(a.perm[k]), kk = static_cast<std::size_t>(k);
+        g.count[kk] = field.count[f];
+        g.spacing[kk] = L * field.spacing[f];
+        // The lowest node along dedstream's axis: the field's first node, or its last when the axis is flipped.
+        const double first = a.sign[k] > 0.0 ? field.origin[f]
+                                              : field.origin[f] + field.spacing[f] * double(field.count[f] - 1);
+        g.origin[kk] = a.sign[k] * L * first + gas.field_origin_m[kk];
+    }
+    g.u.resize(g.count[0] * g.count[1] * g.count[2]);
+    std::size_t n = 0;
+    for (std::size_t i2 = 0; i2 < g.count[2]; ++i2)
+        for (std::size_t i1 = 0; i1 < g.count[1]; ++i1)
+            for (std::size_t i0 = 0; i0 < g.count[0]; ++i0, ++n) {
+                const std::size_t i[3] = {i0, i1, i2};
+                std::size_t j[3] = {0, 0, 0};  // the node's indices along the field's axes
+                for (int k = 0; k < 3; ++k) {
+                    const auto f = static_cast<std::size_t>(a.perm[k]);
+                    j[f] = a.sign[k] > 0.0 ? i[k] : field.count[f] - 1 - i[k];
+                }
+                const Vec3& uf = field.u[j[0] + j[1] * field.count[0] + j[2] * field.count[0] * field.count[1]];
+                g.u[n] = {a.sign[0] * get(uf, a.perm[0]), a.sign[1] * get(uf, a.perm[1]),
+                          a.sign[2] * get(uf, a.perm[2])};
+            }
+    return g;
+}
+
+bool is_vtk_field_path(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return true;  // an OpenFOAM case
+    const std::string ext = std::filesystem::path(path).extension().string();
+    for (const char* e : {".vti", ".vtu", ".vtr", ".vts", ".vtk", ".foam", ".OpenFOAM"})
+        if (ext == e) return true;
+    return false;
+}
 
 double RoundJet::centreline_speed(double x) const {
     const double core = core_diameters * diameter_m;
@@ -64,6 +116,12 @@ GridFlow::GridFlow(GridData grid, bool outside_error) : grid_(std::move(grid)), 
     for (const Vec3& u : grid_.u) max_speed_ = std::max(max_speed_, norm(u));
 }
 
+std::string GridFlow::extent_mm() const {
+    const auto end = [&](int k) { return grid_.origin[k] + grid_.spacing[k] * double(grid_.count[k] - 1); };
+    return fmt::format("x {:.4g} to {:.4g}, y {:.4g} to {:.4g}, z {:.4g} to {:.4g} mm", grid_.origin[0] * 1e3,
+                       end(0) * 1e3, grid_.origin[1] * 1e3, end(1) * 1e3, grid_.origin[2] * 1e3, end(2) * 1e3);
+}
+
 bool GridFlow::covers(const Vec3& x) const {
     for (int k = 0; k < 3; ++k) {
         const double lo = grid_.origin[k], hi = lo + grid_.spacing[k] * static_cast<double>(grid_.count[k] - 1);
@@ -103,12 +161,11 @@ Vec3 GridFlow::velocity(const Vec3& x) const {
 
 namespace {
 
-// Which field axis (0..2) and sign give each of dedstream's axes.
 void parse_axes(const model::Gas& g, int perm[3], double sign[3]) {
+    const FieldAxes a = field_axes_of(g);
     for (int k = 0; k < 3; ++k) {
-        const std::string& a = g.field_axes[static_cast<std::size_t>(k)];
-        sign[k] = a[0] == '-' ? -1.0 : 1.0;
-        perm[k] = a.back() - 'x';
+        perm[k] = a.perm[k];
+        sign[k] = a.sign[k];
     }
 }
 
@@ -259,20 +316,25 @@ std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c) {
         case model::GasModel::field: break;
     }
     if (c.gas.field_file.empty())
-        throw InputError("gas.model = \"field\" needs gas.field_file (allowed: the path of a CSV x,y,z,ux,uy,uz)");
+        throw InputError(
+            "gas.model = \"field\" needs gas.field_file (allowed: the path of a CSV x,y,z,ux,uy,uz; with VTK, a "
+            "VTK file or an OpenFOAM case)");
     // A run asks for its flow several times (engine, observers, outputs): read the file once.
     static std::mutex mutex;
-    static std::map<std::string, std::weak_ptr<const GridFlow>> cache;
+    static std::map<std::string, std::weak_ptr<const FieldFlow>> cache;
     const std::string key =
-        fmt::format("{}|{}|{},{},{}|{},{},{}|{}", c.gas.field_file, c.gas.field_length_unit_m, c.gas.field_axes[0],
+        fmt::format("{}|{}|{},{},{}|{},{},{}|{}|{}", c.gas.field_file, c.gas.field_length_unit_m, c.gas.field_axes[0],
                     c.gas.field_axes[1], c.gas.field_axes[2], c.gas.field_origin_m[0], c.gas.field_origin_m[1],
-                    c.gas.field_origin_m[2], c.gas.outside_error);
-    std::shared_ptr<const GridFlow> flow;
+                    c.gas.field_origin_m[2], c.gas.outside_error, c.gas.field_array);
+    std::shared_ptr<const FieldFlow> flow;
     {
         const std::lock_guard<std::mutex> lock(mutex);
         flow = cache[key].lock();
         if (!flow) {
-            flow = std::make_shared<const GridFlow>(read_field_csv(c.gas.field_file, c.gas), c.gas.outside_error);
+            if (is_vtk_field_path(c.gas.field_file))
+                flow = read_vtk_field(c.gas.field_file, c.gas);
+            else
+                flow = std::make_shared<const GridFlow>(read_field_csv(c.gas.field_file, c.gas), c.gas.outside_error);
             cache[key] = flow;
         }
     }
@@ -282,16 +344,11 @@ std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c) {
             for (int dir = 0; dir < 2; ++dir) {
                 const Vec3 p = f.centre + (dir ? f.radial : f.tangential) * (sr * c.nozzle.outlet_diameter_m);
                 if (!flow->covers(p))
-                    throw InputError(fmt::format(
-                        "gas.field_file = \"{}\" does not cover the outlets: ({:.4g}, {:.4g}, {:.4g}) mm on an outlet "
-                        "disc is outside its grid (x {:.4g} to {:.4g}, y {:.4g} to {:.4g}, z {:.4g} to {:.4g} mm after "
-                        "the transform keys gas.field_length_unit_m, gas.field_axes, gas.field_origin_mm)",
-                        c.gas.field_file, p.x * 1e3, p.y * 1e3, p.z * 1e3, flow->grid().origin[0] * 1e3,
-                        (flow->grid().origin[0] + flow->grid().spacing[0] * double(flow->grid().count[0] - 1)) * 1e3,
-                        flow->grid().origin[1] * 1e3,
-                        (flow->grid().origin[1] + flow->grid().spacing[1] * double(flow->grid().count[1] - 1)) * 1e3,
-                        flow->grid().origin[2] * 1e3,
-                        (flow->grid().origin[2] + flow->grid().spacing[2] * double(flow->grid().count[2] - 1)) * 1e3));
+                    throw InputError(
+                        fmt::format("gas.field_file = \"{}\" does not cover the outlets: ({:.4g}, {:.4g}, {:.4g}) mm "
+                                    "on an outlet disc is outside the field ({} after the transform keys "
+                                    "gas.field_length_unit_m, gas.field_axes, gas.field_origin_mm)",
+                                    c.gas.field_file, p.x * 1e3, p.y * 1e3, p.z * 1e3, flow->extent_mm()));
             }
     return flow;
 }

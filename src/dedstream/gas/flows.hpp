@@ -50,6 +50,15 @@ private:
 };
 std::vector<RoundJet> jets_of(const model::Case& c);
 
+// A steady field from a CFD code, whatever its file: what the outlets check
+// (flow_of) and gas.outside ask of it.
+class FieldFlow : public motion::GasFlow {
+public:
+    virtual bool covers(const Vec3& x) const = 0;
+    // Where it lies in dedstream's frame, for messages: "x a to b, y c to d, z e to f mm".
+    virtual std::string extent_mm() const = 0;
+};
+
 // A regular grid's nodes, x fastest, then y, then z, in dedstream's frame
 // already (the transform is applied to the grid, which must stay axis-aligned).
 struct GridData {
@@ -58,12 +67,14 @@ struct GridData {
     std::vector<Vec3> u;  // per node
 };
 
-class GridFlow final : public motion::GasFlow {
+// Trilinear interpolation on a GridData (CSV files, VTK image data).
+class GridFlow final : public FieldFlow {
 public:
     GridFlow(GridData grid, bool outside_error);
     Vec3 velocity(const Vec3& x) const override;
     double max_speed_m_s() const override { return max_speed_; }
-    bool covers(const Vec3& x) const;
+    bool covers(const Vec3& x) const override;
+    std::string extent_mm() const override;
     const GridData& grid() const { return grid_; }
 
 private:
@@ -76,6 +87,28 @@ private:
 // and applies gas.field_length_unit_m, gas.field_axes and gas.field_origin_mm.
 // Errors (InputError) name the file, the line and what is expected.
 GridData read_field_csv(const std::string& path, const model::Gas& gas);
+
+// A regular grid as a VTK image stores it, in the field's own frame: nodes x
+// fastest; origin and spacing in the field's length unit.
+struct FieldGrid {
+    std::array<double, 3> origin{}, spacing{};
+    std::array<std::size_t, 3> count{};
+    std::vector<Vec3> u;
+};
+// Into dedstream's frame by the transform keys, as read_field_csv does: a
+// flipped axis reverses its nodes; origin and spacing are taken, not refitted.
+GridData grid_in_frame(const FieldGrid& field, const model::Gas& gas);
+
+// Which field axis (0..2) and sign give each of dedstream's axes (gas.field_axes).
+struct FieldAxes {
+    int perm[3];
+    double sign[3];
+};
+FieldAxes field_axes_of(const model::Gas& gas);
+
+// gas.field_file names a VTK file or an OpenFOAM case (by extension, or a
+// directory), read by vtk_field.hpp's read_vtk_field; anything else is a CSV.
+bool is_vtk_field_path(const std::string& path);
 
 // The case's gas flow; null for gas.model = "none".
 std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c);

@@ -766,12 +766,21 @@ const std::vector<KeySpec>& key_table() {
          [](const Case& c) { return exact_number(c.gas.shield_diameter_m, units::mm); }},
         {"gas.field_file",
          "the path of a CSV x,y,z,ux,uy,uz on a regular grid (gzip allowed; '#' lines are comments), for "
-         "gas.model = \"field\"",
+         "gas.model = \"field\"; in a build with VTK also a VTK file (.vti, .vtu, .vtr, .vts, legacy .vtk) or an "
+         "OpenFOAM case (its directory, or a .foam / .OpenFOAM file in it)",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
              c.gas.field_file = as_string(key, v, allowed);
              if (c.gas.field_file.size() > 4096) reject(key, v, allowed);
          },
          [](const Case& c) { return q(c.gas.field_file); }},
+        {"gas.field_array",
+         "\"\" (the array \"U\", else the file's only 3-component array) or the name of a 3-component point or "
+         "cell array of a VTK file or OpenFOAM case: the gas velocity, in m/s",
+         [](Case& c, const toml::node& v, auto key, auto allowed) {
+             c.gas.field_array = as_string(key, v, allowed);
+             if (c.gas.field_array.size() > 256) reject(key, v, allowed);
+         },
+         [](const Case& c) { return q(c.gas.field_array); }},
         {"gas.field_length_unit_m",
          "a number of m, 1e-6 <= value <= 1: the length of the field file's unit (0.001 for mm)",
          [](Case& c, const toml::node& v, auto key, auto allowed) {
