@@ -54,8 +54,8 @@ void add_help_command(CLI::App& app, int& exit_code) {
 
 int main(int argc, char** argv) {
     CLI::App app{"dedstream: the powder stream of a discrete coaxial DED nozzle, grain by grain"};
-    app.set_version_flag("--version", std::string("dedstream ") + dedstream::version + "\n" +
-                                          dedstream::gas::field_formats());
+    app.set_version_flag("--version",
+                         std::string("dedstream ") + dedstream::version + "\n" + dedstream::gas::field_formats());
     app.require_subcommand(1);
     int exit_code = 0;
     dedstream::app::add_run_command(app, exit_code);

@@ -10,13 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkDataSetWriter.h>
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
-#include <vtkCellData.h>
 #include <vtkRectilinearGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLImageDataWriter.h>
@@ -291,7 +291,8 @@ std::string write_openfoam_case(const std::string& name, const Field& at_zero, c
         fs::create_directories(dir / time);
         std::ofstream u(dir / time / "U");
         u << foam_header("volVectorField", time.c_str(), "U") << "dimensions [0 1 -1 0 0 0 0];\n"
-          << "internalField nonuniform List<vector>\n" << kN * kN * kN << "\n(\n";
+          << "internalField nonuniform List<vector>\n"
+          << kN * kN * kN << "\n(\n";
         for (int k = 0; k < kN; ++k)
             for (int j = 0; j < kN; ++j)
                 for (int i = 0; i < kN; ++i) u << foam_vec(f(node(i, j, k) + Vec3{0.5, 0.5, 0.5} * kH)) << "\n";
@@ -579,7 +580,8 @@ TEST(VtkField, ClearErrors) {
 // ---- The committed OpenFOAM validation field, as the CSV and as VTK files.
 namespace {
 
-const std::string kValidationCsv = std::string(DEDSTREAM_SOURCE_DIR) + "/validation/openfoam/data/gas_field_0p5mm.csv.gz";
+const std::string kValidationCsv =
+    std::string(DEDSTREAM_SOURCE_DIR) + "/validation/openfoam/data/gas_field_0p5mm.csv.gz";
 
 // The CSV's grid as image data (its origin and spacing as doubles: the XML writer keeps every digit).
 vtkNew<vtkImageData> validation_image() {
@@ -644,9 +646,9 @@ TEST(VtkField, RunOnTheValidationFieldAsVtkFilesMatchesTheCsv) {
         for (int k = 0; k + 1 < d[2]; ++k)
             for (int j = 0; j + 1 < d[1]; ++j)
                 for (int i = 0; i + 1 < d[0]; ++i) {
-                    const vtkIdType c[8] = {id(i, j, k),         id(i + 1, j, k),     id(i + 1, j + 1, k),
-                                            id(i, j + 1, k),     id(i, j, k + 1),     id(i + 1, j, k + 1),
-                                            id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
+                    const vtkIdType c[8] = {
+                        id(i, j, k),     id(i + 1, j, k),     id(i + 1, j + 1, k),     id(i, j + 1, k),
+                        id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
                     hex->InsertNextCell(VTK_HEXAHEDRON, 8, c);
                 }
         hex->GetPointData()->AddArray(im->GetPointData()->GetArray("U"));

@@ -13,8 +13,8 @@
 #include <fmt/format.h>
 
 #include "dedstream/core/input_error.hpp"
-#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/gas/vtk_field.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/inflow/speed.hpp"
 
 namespace dedstream::gas {
@@ -42,8 +42,8 @@ GridData grid_in_frame(const FieldGrid& field, const model::Gas& gas) {
         g.count[kk] = field.count[f];
         g.spacing[kk] = L * field.spacing[f];
         // The lowest node along dedstream's axis: the field's first node, or its last when the axis is flipped.
-        const double first = a.sign[k] > 0.0 ? field.origin[f]
-                                              : field.origin[f] + field.spacing[f] * double(field.count[f] - 1);
+        const double first =
+            a.sign[k] > 0.0 ? field.origin[f] : field.origin[f] + field.spacing[f] * double(field.count[f] - 1);
         g.origin[kk] = a.sign[k] * L * first + gas.field_origin_m[kk];
     }
     g.u.resize(g.count[0] * g.count[1] * g.count[2]);

@@ -32,8 +32,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <mutex>
 #include <string>
@@ -57,8 +57,7 @@ constexpr const char* kAllowedFiles =
 class CollectingOutputWindow : public vtkOutputWindow {
 public:
     static CollectingOutputWindow* New();
-    vtkTypeMacro(CollectingOutputWindow, vtkOutputWindow)
-    void DisplayText(const char* text) override {
+    vtkTypeMacro(CollectingOutputWindow, vtkOutputWindow) void DisplayText(const char* text) override {
         if (text) messages.emplace_back(text);
     }
     void DisplayErrorText(const char* text) override { DisplayText(text); }
@@ -69,8 +68,8 @@ public:
 };
 vtkStandardNewMacro(CollectingOutputWindow)
 
-// The errors and warnings of one object (a reader), caught by an observer.
-class CollectingObserver : public vtkCommand {
+    // The errors and warnings of one object (a reader), caught by an observer.
+    class CollectingObserver : public vtkCommand {
 public:
     static CollectingObserver* New() { return new CollectingObserver; }
     void Execute(vtkObject*, unsigned long, void* data) override {
@@ -197,8 +196,9 @@ vtkSmartPointer<vtkDataSet> read_dataset(const std::string& path) {
     const std::string vtk_says = quiet.first_message();
     if (!vtk_says.empty() || !out) unreadable(path, "cannot be read as a VTK dataset", vtk_says);
     if (out->GetNumberOfCells() == 0 || out->GetNumberOfPoints() == 0)
-        unreadable(path, fmt::format("has {} points and {} cells (allowed: a dataset of 3D cells)",
-                                     out->GetNumberOfPoints(), out->GetNumberOfCells()),
+        unreadable(path,
+                   fmt::format("has {} points and {} cells (allowed: a dataset of 3D cells)", out->GetNumberOfPoints(),
+                               out->GetNumberOfCells()),
                    "");
     return out;
 }
@@ -249,13 +249,15 @@ std::string velocity_array_name(vtkDataSet* ds, const std::string& path, const m
     const std::string name = gas.field_array.empty() ? default_array_name(ds, path) : gas.field_array;
     vtkAbstractArray* a = find_array(ds, name);
     if (!a)
-        throw InputError(fmt::format("gas.field_array = \"{}\": no such array in gas.field_file = \"{}\" (allowed: "
-                                     "one of its arrays: {})",
-                                     name, path, array_list(ds)));
+        throw InputError(
+            fmt::format("gas.field_array = \"{}\": no such array in gas.field_file = \"{}\" (allowed: "
+                        "one of its arrays: {})",
+                        name, path, array_list(ds)));
     if (a->GetNumberOfComponents() != 3 || !vtkDataArray::SafeDownCast(a))
-        throw InputError(fmt::format("gas.field_array = \"{}\" in gas.field_file = \"{}\" has {} component(s) "
-                                     "(allowed: a numeric 3-component array, the gas velocity in m/s; its arrays: {})",
-                                     name, path, a->GetNumberOfComponents(), array_list(ds)));
+        throw InputError(
+            fmt::format("gas.field_array = \"{}\" in gas.field_file = \"{}\" has {} component(s) "
+                        "(allowed: a numeric 3-component array, the gas velocity in m/s; its arrays: {})",
+                        name, path, a->GetNumberOfComponents(), array_list(ds)));
     return name;
 }
 
@@ -280,9 +282,10 @@ std::vector<Vec3> velocities(vtkDataArray* a, const std::string& path) {
         double t[3];
         a->GetTuple(i, t);
         if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
-            throw InputError(fmt::format("gas.field_file = \"{}\": velocity {} of array \"{}\" is not finite "
-                                         "(allowed: finite numbers of m/s)",
-                                         path, i, a->GetName() ? a->GetName() : ""));
+            throw InputError(
+                fmt::format("gas.field_file = \"{}\": velocity {} of array \"{}\" is not finite "
+                            "(allowed: finite numbers of m/s)",
+                            path, i, a->GetName() ? a->GetName() : ""));
         u[static_cast<std::size_t>(i)] = {t[0], t[1], t[2]};
     }
     return u;
@@ -304,9 +307,10 @@ std::shared_ptr<const FieldFlow> grid_flow(vtkImageData* im, std::vector<Vec3> u
     im->GetDimensions(dims);
     for (int k = 0; k < 3; ++k) {
         if (dims[k] < 2)
-            throw InputError(fmt::format("gas.field_file = \"{}\": the image has {} node(s) along {} (allowed: at "
-                                         "least 2 along each axis, a 3D grid)",
-                                         path, dims[k], static_cast<char>('x' + k)));
+            throw InputError(
+                fmt::format("gas.field_file = \"{}\": the image has {} node(s) along {} (allowed: at "
+                            "least 2 along each axis, a 3D grid)",
+                            path, dims[k], static_cast<char>('x' + k)));
         f.count[static_cast<std::size_t>(k)] = static_cast<std::size_t>(dims[k]);
         f.origin[static_cast<std::size_t>(k)] = im->GetOrigin()[k];
         f.spacing[static_cast<std::size_t>(k)] = im->GetSpacing()[k];
@@ -321,8 +325,7 @@ std::shared_ptr<const FieldFlow> grid_flow(vtkImageData* im, std::vector<Vec3> u
 // Linear 3D cells: inside them the interpolation weights are >= 0 and sum to 1,
 // so a velocity is a convex combination of node velocities (max_speed_m_s holds).
 bool linear_3d_cell(int type) {
-    return type == VTK_TETRA || type == VTK_HEXAHEDRON || type == VTK_VOXEL || type == VTK_WEDGE ||
-           type == VTK_PYRAMID;
+    return type == VTK_TETRA || type == VTK_HEXAHEDRON || type == VTK_VOXEL || type == VTK_WEDGE || type == VTK_PYRAMID;
 }
 
 // A field on cells of any shape: the velocity at a point is interpolated in the
@@ -429,7 +432,8 @@ private:
         }
         s.flow = serial_;
         s.cell_id = -1;
-        const double slack = 1e-9 * std::max({bounds_[1] - bounds_[0], bounds_[3] - bounds_[2], bounds_[5] - bounds_[4]});
+        const double slack =
+            1e-9 * std::max({bounds_[1] - bounds_[0], bounds_[3] - bounds_[2], bounds_[5] - bounds_[4]});
         for (int k = 0; k < 3; ++k)
             if (!(p[k] >= bounds_[2 * k] - slack && p[k] <= bounds_[2 * k + 1] + slack)) return false;
         const vtkIdType found = locator_->FindCell(p, 0.0, s.cell, pcoords, s.weights.data());

@@ -140,8 +140,8 @@ struct Gas {
     double shield_m3_s = 0.0;                           // shield gas on the head axis (0: none)
     double shield_diameter_m = 6.0 * units::mm;
     std::string field_file;
-    std::string field_array;  // a VTK file's velocity array; empty: "U", else its only 3-component array
-    double field_length_unit_m = 1.0;                         // the field's coordinates times this are metres
+    std::string field_array;           // a VTK file's velocity array; empty: "U", else its only 3-component array
+    double field_length_unit_m = 1.0;  // the field's coordinates times this are metres
     std::array<std::string, 3> field_axes{"+x", "+y", "+z"};  // the field's axis along dedstream's x, y, z
     std::array<double, 3> field_origin_m{0.0, 0.0, 0.0};      // dedstream position of the field's origin
     bool outside_error = false;                               // beyond the field: still gas (false) or an error
