@@ -61,6 +61,9 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "python3-numpy, python3-scipy, python3
 # The static library's public dependencies are header libraries plus libfmt (config: find_dependency).
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
     "dedstream (= ${PROJECT_VERSION}), libfmt-dev, nlohmann-json3-dev, libtomlplusplus-dev, zlib1g-dev")
+if(DEDSTREAM_HAVE_VTK)
+  string(APPEND CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS ", libvtk9-dev")
+endif()
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "the dedstream command line")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION "the dedstream C++ library, its headers and CMake package")
 include(CPack)

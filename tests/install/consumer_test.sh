@@ -18,7 +18,7 @@ done
 # No header may point back into the source or build tree.
 if grep -rl "$(cd "$here/../.." && pwd)" "$tmp/prefix/lib/cmake" >/dev/null; then
     echo "FAIL: the installed CMake package refers to the source tree"; exit 1; fi
-out=$("$tmp/prefix/bin/dedstream" --version)
+out=$("$tmp/prefix/bin/dedstream" --version | head -n 1)  # line 2: the gas field formats of this build
 [ "$out" = "dedstream $version" ] || { echo "FAIL: --version printed '$out', expected 'dedstream $version'"; exit 1; }
 cmake -S "$here/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_BUILD_TYPE=Release \
     >"$tmp/configure.log" || { cat "$tmp/configure.log"; exit 1; }
