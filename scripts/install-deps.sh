@@ -22,6 +22,7 @@ packages=(
 if [ "${1:-}" = ci ]; then
     packages+=(clang libclang-rt-14-dev clang-format)  # clang build, sanitizers and libFuzzer; format check
     packages+=(python3-vtk9)  # VTK's own readers check the ParaView files (tests skip that check without it)
+    packages+=(libvtk9-dev)   # gas fields from VTK files and OpenFOAM cases: CI builds both ways (release with, dev without)
 fi
 missing=()
 for p in "${packages[@]}"; do
