@@ -46,9 +46,11 @@ $sudo_cmd env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install
 [ "$(command -v dedstream)" = /usr/bin/dedstream ] || { echo "check-deb: dedstream is not /usr/bin/dedstream" >&2; exit 1; }
 
 cd "$work"
-got=$(/usr/bin/dedstream --version)
+got=$(/usr/bin/dedstream --version | head -n 1)  # line 2 names the gas field formats of this build
 [ "$got" = "dedstream $version" ] || { echo "check-deb: --version printed '$got'" >&2; exit 1; }
-echo "== /usr/bin/dedstream --version: $got"
+formats=$(/usr/bin/dedstream --version | sed -n 2p)
+[[ $formats == "gas fields: "* ]] || { echo "check-deb: --version's second line is '$formats'" >&2; exit 1; }
+echo "== /usr/bin/dedstream --version: $got; $formats"
 /usr/bin/dedstream run --out default --quiet
 test -s default/summary.json && test -s default/contacts.csv || { echo "check-deb: the default case wrote nothing" >&2; exit 1; }
 /usr/bin/python3 -c 'import json; s = json.load(open("default/summary.json")); print("== default case:", s["grains"], "grains, collided fraction", s["collided_fraction"])'
