@@ -131,13 +131,16 @@ bool GridFlow::covers(const Vec3& x) const {
     return true;
 }
 
+void throw_outside_field(const Vec3& x) {
+    throw InputError(
+        fmt::format("a grain at ({:.6g}, {:.6g}, {:.6g}) mm is outside the gas field "
+                    "(gas.outside = \"error\"; \"still\" takes still gas there)",
+                    x.x * 1e3, x.y * 1e3, x.z * 1e3));
+}
+
 Vec3 GridFlow::velocity(const Vec3& x) const {
     if (!covers(x)) {
-        if (outside_error_)
-            throw InputError(
-                fmt::format("a grain at ({:.6g}, {:.6g}, {:.6g}) mm is outside the gas field "
-                            "(gas.outside = \"error\"; \"still\" takes still gas there)",
-                            x.x * 1e3, x.y * 1e3, x.z * 1e3));
+        if (outside_error_) throw_outside_field(x);
         return {};
     }
     std::size_t i[3];

@@ -83,6 +83,10 @@ private:
     double max_speed_ = 0.0;
 };
 
+// A grain outside a field with gas.outside = "error": the InputError every
+// field format throws (the message names the key and the grain's position).
+[[noreturn]] void throw_outside_field(const Vec3& x);
+
 // Reads gas.field_file (CSV x,y,z,ux,uy,uz, '#' comment lines, gzip allowed)
 // and applies gas.field_length_unit_m, gas.field_axes and gas.field_origin_mm.
 // Errors (InputError) name the file, the line and what is expected.

@@ -367,11 +367,7 @@ public:
     Vec3 velocity(const Vec3& x) const override {
         Scratch& s = scratch();
         if (!locate(x, s)) {
-            if (outside_error_)
-                throw InputError(
-                    fmt::format("a grain at ({:.6g}, {:.6g}, {:.6g}) mm is outside the gas field "
-                                "(gas.outside = \"error\"; \"still\" takes still gas there)",
-                                x.x * 1e3, x.y * 1e3, x.z * 1e3));
+            if (outside_error_) throw_outside_field(x);
             return {};
         }
         Vec3 u{};
