@@ -44,6 +44,13 @@ TEST(RoundJet, CentrelineAndProfileFollowTheirFormulas) {
     EXPECT_NEAR(norm(j.velocity({rh, 0, 15e-3})), 0.5 * 9.0 * 0.5, 1e-12);  // half at r_half
     EXPECT_NEAR(norm(j.velocity({0, 2 * rh, 15e-3})), 4.5 * std::exp(-4 * std::log(2.0)), 1e-12);
     EXPECT_EQ(norm(j.velocity({0, 0, -1e-3})), 0.0);  // nothing behind the exit
+    EXPECT_EQ(norm(j.velocity({0, 0, -2e-9})), 0.0);
+    EXPECT_DOUBLE_EQ(norm(j.velocity({0, 0, -1e-19})), 9.0);  // on the exit plane (to round-off): in the jet
+    // Left out beyond exp(-40) of the centreline speed, and only there.
+    const double rho_cut = rh * std::sqrt(gas::RoundJet::max_exponent / std::log(2.0));
+    EXPECT_GT(norm(j.velocity({0.999 * rho_cut, 0, 15e-3})), 0.0);
+    EXPECT_LT(norm(j.velocity({0.999 * rho_cut, 0, 15e-3})), 4.5 * 5e-18);
+    EXPECT_EQ(norm(j.velocity({1.001 * rho_cut, 0, 15e-3})), 0.0);
 }
 
 TEST(JetsFlow, OneJetPerOutletAtTheCarrierGasSpeed) {
@@ -146,4 +153,37 @@ TEST(FieldFile, VtkPathsWithoutVtkAreAClearError) {
                                  "-DDEDSTREAM_WITH_VTK=ON", "libvtk9-dev"})
             EXPECT_NE(m.find(part), std::string::npos) << m;
     }
+}
+
+// Where the flows are not smooth (GasFlow::time_to_kink): a parabola's
+// crossing of a plane, the jets' exit plane and core end, the grid's node planes.
+TEST(Kinks, APlaneCrossingIsTheParabolasFirstRootPastTheMinimum) {
+    EXPECT_DOUBLE_EQ(motion::first_plane_crossing(-1.0, 2.0, 0.0, 1.0), 0.5);  // a line
+    // -1 + 0 s + 2 s^2 / 2 = 0 at s = 1 (and -1, which does not count).
+    EXPECT_DOUBLE_EQ(motion::first_plane_crossing(-1.0, 0.0, 2.0, 2.0), 1.0);
+    // 0.25 - s + s^2 / 2... roots 1 -/+ sqrt(0.5): the first one.
+    EXPECT_NEAR(motion::first_plane_crossing(0.25, -1.0, 1.0, 2.0), 1.0 - std::sqrt(0.5), 1e-15);
+    EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1.0, 2.0, 0.0, 0.4)));   // not within
+    EXPECT_TRUE(std::isinf(motion::first_plane_crossing(1.0, 0.0, 1.0, 10.0)));   // never reaches it
+    EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1e-9, 1.0, 0.0, 1.0)));  // closer than min_kink_s
+}
+
+TEST(Kinks, AJetsKinksAreItsExitPlaneAndTheEndOfItsCore) {
+    const gas::JetsFlow f({gas::RoundJet{Vec3{0, 0, 0}, Vec3{0, 0, 1}, 9.0, 1.5e-3, 5.0, 0.094}});
+    // Along the axis at 5 m/s from 1 mm: the core ends at 7.5 mm, 1.3 ms on.
+    EXPECT_NEAR(f.time_to_kink({0, 0, 1e-3}, {0, 0, 5.0}, {}, 2e-3), 1.3e-3, 1e-15);
+    EXPECT_TRUE(std::isinf(f.time_to_kink({0, 0, 1e-3}, {0, 0, 5.0}, {}, 1e-3)));
+    // From behind the exit: the exit plane first (at x = -1 nm).
+    EXPECT_NEAR(f.time_to_kink({0.2e-3, 0, -1e-3}, {0, 0, 5.0}, {}, 2e-3), (1e-3 - 1e-9) / 5.0, 1e-15);
+}
+
+TEST(Kinks, AGridsKinksAreItsNodePlanesWithinIt) {
+    model::Gas g;
+    const gas::GridFlow f(gas::read_field_csv(write_linear_field("kinks.csv"), g),
+                          false);  // nodes every 2 mm (x, y), 3 mm (z)
+    // From x = 0.5 mm at 1 m/s along x: the node plane at x = 2 mm after 1.5 ms.
+    EXPECT_NEAR(f.time_to_kink({0.5e-3, 0.1e-3, 0.1e-3}, {1.0, 0, 0}, {}, 5e-3), 1.5e-3, 1e-12);
+    // Backwards along z from 0.5 mm: the plane z = -1 mm (the grid's first) after 1.5 ms; nothing beyond it.
+    EXPECT_NEAR(f.time_to_kink({0.1e-3, 0.1e-3, 0.5e-3}, {0, 0, -1.0}, {}, 5e-3), 1.5e-3, 1e-12);
+    EXPECT_TRUE(std::isinf(f.time_to_kink({0.1e-3, 0.1e-3, -2e-3}, {0, 0, -1.0}, {}, 5e-3)));
 }

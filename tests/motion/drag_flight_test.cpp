@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dedstream/gas/flows.hpp"
 
@@ -134,4 +136,20 @@ TEST(DragFlight, LeavesACellOnItsWall) {
     EXPECT_NEAR(coord, wall, 1e-15);
     const Vec3 before = f.position(p, p.t0 + 0.99 * e.tau);
     EXPECT_TRUE(before.x > lo.x && before.x < lo.x + 2e-6 && before.z > lo.z && before.z < lo.z + 2e-6);
+}
+
+// A step ends just past a kink of the flow (the end of a jet's core), so that
+// no step straddles it: the crossing lies within 1e-7 s before a piece's end.
+TEST(DragFlight, AStepEndsJustPastAKinkOfTheFlow) {
+    auto jets = std::make_shared<gas::JetsFlow>(
+        std::vector<gas::RoundJet>{gas::RoundJet{Vec3{0, 0, 0}, Vec3{0, 0, 1}, 20.0, 1.5e-3, 5.0, 0.094}});
+    const DragFlightLaw f = law_for(model::DragLaw::schiller_naumann, jets);
+    const auto c = f.plane_down(0.0, Vec3{0.1e-3, 0, 0}, Vec3{0, 0, 3.0}, radius, 7.5e-3, 1.0);  // the core's end
+    ASSERT_TRUE(std::isfinite(c.tau));
+    double nearest_end_after = std::numeric_limits<double>::infinity();
+    f.walk(0.0, Vec3{0.1e-3, 0, 0}, Vec3{0, 0, 3.0}, radius, [&](const motion::DragPiece& p) {
+        if (p.t1() >= c.tau) nearest_end_after = std::min(nearest_end_after, p.t1() - c.tau);
+        return p.t0 < c.tau + 1e-3;
+    });
+    EXPECT_LT(nearest_end_after, 1e-7);
 }

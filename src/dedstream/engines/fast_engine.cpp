@@ -43,6 +43,11 @@ Vec3 stream_drift(const model::Case& c) {
     return Vec3{0.0, 0.0, inflow::typical_grain_speed_m_s(c) * std::cos(c.nozzle.inclination_rad)};
 }
 
+Vec3 cell_edges_in_diameters(const FastEngineTuning& t, bool drag) {
+    const double lateral = drag ? t.lateral_edge_diameters_with_drag : t.lateral_edge_diameters;
+    return {lateral, lateral, t.axial_edge_diameters};
+}
+
 class FastRun {
 public:
     FastRun(const model::Case& c, const FastEngineTuning& tuning, inflow::GrainSupply& supply,
@@ -57,7 +62,7 @@ public:
           box_(domain_box_of(c)),
           source_(supply),
           stepper_(config_, observer),
-          grid_(Vec3{tuning.lateral_edge_diameters, tuning.lateral_edge_diameters, tuning.axial_edge_diameters} *
+          grid_(cell_edges_in_diameters(tuning, drag_ != nullptr) *
                     (2.0 * model::SizeDistribution::of(c.powder).max_radius_m()),
                 tuning.drift_m_s.value_or(stream_drift(c)),
                 2 * std::min<std::size_t>(expected_in_flight(c, inflow::slowest_grain_speed_m_s(c)),
@@ -105,15 +110,18 @@ private:
         return true;
     }
     double touch_lower_bound(std::int64_t i, std::int64_t j, double t, double reach, double until) const;
+    bool tubes_apart_until(std::size_t i, std::size_t j, double t, double reach, double until) const;
     static double earliest_touch_under_drag(const Vec3& d, const Vec3& w, double reach,
                                             const motion::AccelerationBox& ai, const motion::AccelerationBox& aj);
     motion::CellExit leave_cell_under_drag(std::size_t i, double t_now, const Vec3& lo) const;
     // Pieces a free path under drag is integrated ahead by (a flight across
     // the default domain takes 25-100 of up to 0.1 ms): memory per grain in
-    // flight (~4.5 kB) and looser far bounds against extensions, each of
-    // which predicts the grain's touches again. bench/gas_cost at the densest
-    // point with the jets: 16 pieces ~1.4x faster than 64 (32: ~1.1x; 8 about as 16).
-    static constexpr std::size_t path_pieces = 16;
+    // flight (~2.6 kB) and looser bounds (the tubes' error grows as the square
+    // of the time ahead) against extensions, each of which predicts the
+    // grain's touches again. bench/gas_cost at the densest point with the
+    // jets, instructions (callgrind): 8 pieces 1.17x fewer than 16, 1.4x fewer
+    // than 24; 6 as 8, 4 1.07x more.
+    static constexpr std::size_t path_pieces = 8;
 
     // Grid events happen at t_k = k dt exactly, so k is recovered from the time.
     std::int64_t step_of(const Event& e) const { return std::llround(e.time / dt_); }
@@ -160,6 +168,7 @@ private:
     std::vector<std::uint32_t> counter_;
     std::vector<motion::FreeFlight> flight_;
     std::vector<motion::DragPath> path_;  // with gas drag: each free grain's path, integrated ahead
+    motion::DragPath::Pool path_pool_;    // the memory of paths of grains gone or in contact
     std::vector<Vec3> spin_;              // kept through free flight: no torque acts between contacts
     std::vector<double> radius_;
     double max_radius_ = 0.0;  // of the grains inserted so far
@@ -272,7 +281,7 @@ void FastRun::make_free(std::int64_t g, double t_anchor, const Vec3& x, const Ve
     if (drag_) {
         motion::DragPiece first = drag_->first_piece(t_anchor, x, v, radius_[i]);
         while (first.t1() < t_now) first = drag_->next_piece(first);
-        path_[i].plan(*drag_, first, t_now, box_, path_pieces);
+        path_[i].plan(*drag_, first, t_now, box_, path_pieces, &path_pool_);
     } else {
         flight_[i] = law_.start(t_anchor, x, v);
     }
@@ -458,6 +467,29 @@ double FastRun::earliest_touch_under_drag(const Vec3& d, const Vec3& w, double r
     return s;
 }
 
+// Whether grains i and j stay apart from t until `until` by their paths'
+// tubes alone (DragPath::Tube): no piece is looked up, so most pairs (those
+// receding or far) cost a few multiplications, as without gas. The tubes
+// give the separation as a parabola d + w s + a s^2 / 2 in s = time since t,
+// off the true one by at most e0 + e1 s + H s^2 / 2; |d + w s| stays above
+// |d| + rho s (convexity), so the pair is apart while
+// f(s) = |d| - reach - e0 + (rho - e1) s - (|a| + H) s^2 / 2 > 0,
+// and f, concave, is least at an end of [0, until - t].
+bool FastRun::tubes_apart_until(std::size_t i, std::size_t j, double t, double reach, double until) const {
+    const motion::DragPath::Tube& a = path_[i].tube();
+    const motion::DragPath::Tube& b = path_[j].tube();
+    const double ta = t - a.t_ref, tb = t - b.t_ref;
+    const Vec3 d = (b.x + b.v * tb + b.c * (0.5 * tb * tb)) - (a.x + a.v * ta + a.c * (0.5 * ta * ta));
+    const Vec3 w = (b.v + b.c * tb) - (a.v + a.c * ta);
+    const double e0 = 0.5 * (a.half * ta * ta + b.half * tb * tb), e1 = a.half * ta + b.half * tb;
+    const double curve = norm(b.c - a.c) + a.half + b.half;
+    const double dist = norm(d), S = until - t;
+    const double f0 = dist - reach * (1.0 + 1e-9) - e0;  // the reach's margin as touch_lower_bound's
+    if (!(f0 > 0.0)) return false;
+    const double rho = dot(d, w) / dist;
+    return f0 + (rho - e1) * S - 0.5 * curve * S * S > 0.0;
+}
+
 // The next cell crossing along the held pieces (none beyond the horizon: the extension looks again).
 motion::CellExit FastRun::leave_cell_under_drag(std::size_t i, double t_now, const Vec3& lo) const {
     const motion::DragPath& path = path_[i];
@@ -550,6 +582,7 @@ void FastRun::predict_touch_under_drag(std::int64_t i, std::int64_t j, double t_
     const std::int64_t k_exit = std::min(exit_step_[ui], exit_step_[uj]);
     const double until = std::min(
         {path_[ui].horizon_s(), path_[uj].horizon_s(), step_time(exit_step_[ui], dt_), step_time(exit_step_[uj], dt_)});
+    if (!(t_now < until) || tubes_apart_until(ui, uj, t_now, reach, until)) return;  // most pairs
     double t = t_now;
     std::int64_t k_from = first_step;
     for (int checks = 0;; ++checks) {
@@ -572,7 +605,7 @@ void FastRun::on_exit(const Event& e) {
     ++counter_[i];
     observer_.on_grain_left(e.a, e.time, position(i, e.time), velocity(i, e.time));
     ++stats_.grains_left;
-    if (drag_) path_[i].release();
+    if (drag_) path_[i].release(&path_pool_);
 }
 
 void FastRun::on_touch(const Event& e) {
@@ -608,6 +641,7 @@ void FastRun::join_stepper(std::int64_t g, std::int64_t k) {
     ++counter_[i];
     const Vec3 half_step = drag_ ? velocity(i, t - 0.5 * dt_) : law_.half_step_velocity(flight_[i], t, dt_);
     stepper_.add_grain(g, position(i, t), half_step, radius_[i], spin_[i]);
+    if (drag_) path_[i].release(&path_pool_);  // in contact now: a new path is planned when it flies freely again
 }
 
 void FastRun::ensure_step_scheduled(std::int64_t k) {
@@ -680,7 +714,8 @@ void FastRun::release_free_grains_after_step() {
 }  // namespace
 
 FastEngine::FastEngine(FastEngineTuning tuning) : tuning_(tuning) {
-    if (!(tuning_.lateral_edge_diameters >= 1.0) || !(tuning_.axial_edge_diameters >= 1.0))
+    if (!(tuning_.lateral_edge_diameters >= 1.0) || !(tuning_.lateral_edge_diameters_with_drag >= 1.0) ||
+        !(tuning_.axial_edge_diameters >= 1.0))
         throw std::invalid_argument("fast engine: cell edges must be at least one grain diameter");
     if (tuning_.drift_m_s && !(std::isfinite(tuning_.drift_m_s->x) && std::isfinite(tuning_.drift_m_s->y) &&
                                std::isfinite(tuning_.drift_m_s->z)))

@@ -33,6 +33,12 @@ struct FastEngineTuning {
     // cross least.
     double lateral_edge_diameters = 16.0;
     double axial_edge_diameters = 2.0;
+    // With gas drag a free path is renewed every few pieces, and each renewal
+    // predicts the grain's touches with every grain in the 27 cells around it
+    // again: narrower cells (bench/gas_cost, densest point, jets: 8 x 8 x 2
+    // 1.06x fewer instructions than 16 x 16 x 2; 6 x 6 x 3, 8 x 8 x 3 and
+    // 12 x 12 x 2 between).
+    double lateral_edge_diameters_with_drag = 8.0;
     // The cells' velocity through the lab; unset: the streams' common
     // velocity at the outlets (its axial part).
     std::optional<Vec3> drift_m_s;

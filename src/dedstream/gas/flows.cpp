@@ -81,15 +81,31 @@ double RoundJet::centreline_speed(double x) const {
 Vec3 RoundJet::velocity(const Vec3& p) const {
     const Vec3 r = p - origin;
     const double x = dot(r, axis);
-    if (x <= 0.0) return {};
+    if (x < exit_plane_m) return {};
     const double rho2 = norm2(r - axis * x), h = half_width(x);
-    return axis * (centreline_speed(x) * std::exp(-std::log(2.0) * rho2 / (h * h)));
+    const double exponent = -std::log(2.0) * rho2 / (h * h);
+    // Beyond exp(-40) = 4e-18 of the centreline speed (below 1e-16 m/s) the
+    // jet is left out: no grain can feel it, and where the jets do not
+    // overlap (most of a grain's way from its outlet) this saves their exponentials.
+    if (exponent < -max_exponent) return {};
+    return axis * (centreline_speed(x) * std::exp(exponent));
 }
 
 Vec3 JetsFlow::velocity(const Vec3& x) const {
     Vec3 u{};
     for (const RoundJet& j : jets_) u += j.velocity(x);
     return u;
+}
+
+double JetsFlow::time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const {
+    double first = std::numeric_limits<double>::infinity();
+    for (const RoundJet& j : jets_) {
+        const double along = dot(x - j.origin, j.axis), speed = dot(v, j.axis), accel = dot(a, j.axis);
+        for (const double plane : {RoundJet::exit_plane_m, j.core_diameters * j.diameter_m})
+            first = std::min(first, motion::first_plane_crossing(along - plane, speed, accel,
+                                                                 first < within ? first : within));
+    }
+    return first;
 }
 
 double JetsFlow::max_speed_m_s() const {
@@ -160,6 +176,22 @@ Vec3 GridFlow::velocity(const Vec3& x) const {
                 u += grid_.u[(i[0] + dx) + (i[1] + dy) * nx + (i[2] + dz) * nxy] * weight;
             }
     return u;
+}
+
+double GridFlow::time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const {
+    double first = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+        const double o = grid_.origin[k], h = grid_.spacing[k], y = get(x, k);
+        const double last = static_cast<double>(grid_.count[k] - 1);
+        // The node planes around y (two either side: y may sit on one, and a step may reach the next).
+        const double cell = std::floor((y - o) / h);
+        for (double i = cell - 1.0; i <= cell + 2.0; i += 1.0) {
+            if (i < 0.0 || i > last) continue;  // beyond the grid the gas is still (or an error): smooth
+            first = std::min(first, motion::first_plane_crossing(y - (o + i * h), get(v, k), get(a, k),
+                                                                 first < within ? first : within));
+        }
+    }
+    return first;
 }
 
 namespace {

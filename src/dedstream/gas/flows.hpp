@@ -27,7 +27,8 @@ private:
 // One round jet: from `origin` along the unit `axis`, exit speed v0, exit
 // diameter d. Centreline U_c = v0 up to x_c = core d along the axis, v0 x_c / x
 // beyond; profile exp(-ln 2 (rho / r_half)^2) with r_half = d / 2 + spreading x;
-// nothing behind the exit plane (x <= 0).
+// nothing behind the exit plane (x < -1 nm: a grain entering on the exit
+// plane, x = 0 to round-off, starts in its jet, not on the jump).
 struct RoundJet {
     Vec3 origin, axis;
     double exit_speed_m_s = 0.0, diameter_m = 0.0, core_diameters = 5.0, spreading = 0.094;
@@ -35,6 +36,8 @@ struct RoundJet {
     double centreline_speed(double x) const;
     double half_width(double x) const { return 0.5 * diameter_m + spreading * x; }
     Vec3 velocity(const Vec3& p) const;
+    static constexpr double max_exponent = 40.0;   // the profile is 0 beyond exp(-40)
+    static constexpr double exit_plane_m = -1e-9;  // the jet fills x >= this
 };
 
 // The outlets' carrier-gas jets and the optional shield-gas jet, added as vectors.
@@ -43,6 +46,8 @@ public:
     explicit JetsFlow(std::vector<RoundJet> jets) : jets_(std::move(jets)) {}
     Vec3 velocity(const Vec3& x) const override;
     double max_speed_m_s() const override;
+    // Each jet's exit plane (the velocity jumps) and the end of its core (the centreline's slope does).
+    double time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const override;
     const std::vector<RoundJet>& jets() const { return jets_; }
 
 private:
@@ -73,6 +78,8 @@ public:
     GridFlow(GridData grid, bool outside_error);
     Vec3 velocity(const Vec3& x) const override;
     double max_speed_m_s() const override { return max_speed_; }
+    // The planes of the grid's nodes (trilinear interpolation's gradient jumps across each).
+    double time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const override;
     bool covers(const Vec3& x) const override;
     std::string extent_mm() const override;
     const GridData& grid() const { return grid_; }

@@ -3,6 +3,7 @@
 // tau = rho_p d^2 / (18 mu), Re = rho_g |u - v| d / mu. The laws differ only
 // in the correction C_D Re / 24 (1 in the Stokes limit Re -> 0).
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -34,7 +35,21 @@ public:
     virtual double max_speed_m_s() const = 0;
     // The velocity when it is the same everywhere (closed forms exist then).
     virtual std::optional<Vec3> uniform() const { return std::nullopt; }
+    // Where the flow is not smooth: the first time s in (min_kink_s, within]
+    // at which the parabola x + v s + a s^2 / 2 crosses a surface across
+    // which the velocity or its gradient jumps (a jet's exit plane or the end
+    // of its core, a grid's cell faces), infinity if none or not known. The
+    // integrator ends a step just past it: a step across such a jump costs
+    // several rejected tries and a ramp of short steps after them.
+    virtual double time_to_kink(const Vec3& /*x*/, const Vec3& /*v*/, const Vec3& /*a*/, double /*within*/) const {
+        return std::numeric_limits<double>::infinity();
+    }
+    static constexpr double min_kink_s = 1e-7;  // closer jumps are stepped across: ~1e-17 m of error
 };
+
+// The first s in (GasFlow::min_kink_s, within] at which c + b s + a s^2 / 2
+// = 0 (a parabola's signed distance from a plane), infinity if none.
+double first_plane_crossing(double c, double b, double a, double within);
 
 // Drag law and the properties of gas and grain material: the acceleration
 // of a grain of radius r at (x, v).

@@ -5,93 +5,26 @@
 #include <stdexcept>
 #include <string>
 
+#include "dedstream/motion/quintic.hpp"
+
 namespace dedstream::motion {
 
 namespace {
 constexpr double never = std::numeric_limits<double>::infinity();
-constexpr double position_tolerance_m = 1e-12;  // per step
-constexpr double velocity_tolerance_m_s = 1e-10;
+constexpr double position_tolerance_m = 1e-11;  // per step
+constexpr double velocity_tolerance_m_s = 1e-9;
 constexpr double first_step_s = 1e-6;
+// Past a kink of the flow by this much (a parabola through the step's start
+// places a kink to ~3e-8 s): the step straddles it by ~1e-7 s at most, which
+// costs ~1e-17 m (the jump of the path's third derivative times the straddle cubed).
+constexpr double kink_overshoot_s = 5e-8;
 
 double get(const Vec3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
 
-// ---- polynomials of degree 5 on [0, 1] ----
-using Poly = double[6];
-
-double eval(const double* c, double s) { return c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5])))); }
-double deriv(const double* c, double s) {
-    return c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])));
-}
-
-// Power to Bernstein coefficients on [0, 1].
-void to_bernstein(const double* c, double* b) {
-    static constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
-                                           {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
-    for (int k = 0; k < 6; ++k) {
-        b[k] = 0.0;
-        for (int i = 0; i <= k; ++i) b[k] += binom[k][i] / binom[5][i] * c[i];
-    }
-}
-
-// de Casteljau split at the middle.
-void split(const double* b, double* left, double* right) {
-    double w[6];
-    std::copy(b, b + 6, w);
-    left[0] = w[0];
-    right[5] = w[5];
-    for (int r = 1; r < 6; ++r) {
-        for (int i = 0; i < 6 - r; ++i) w[i] = 0.5 * (w[i] + w[i + 1]);
-        left[r] = w[0];
-        right[5 - r] = w[5 - r];
-    }
-}
-
-// The first s in [s0, s1] with p(s) >= 0 (Bernstein coefficients b on [s0, s1]), or NaN.
-// Convex hull: all coefficients negative means no such s.
-double first_nonnegative(const double* b, double s0, double s1, int depth) {
-    if (b[0] >= 0.0) return s0;
-    if (*std::max_element(b, b + 6) < 0.0) return std::numeric_limits<double>::quiet_NaN();
-    if (depth >= 44) return s1;  // 2^-44 of a piece: below 1e-17 s; the late end, never early
-    double l[6], r[6];
-    split(b, l, r);
-    const double mid = 0.5 * (s0 + s1);
-    const double found = first_nonnegative(l, s0, mid, depth + 1);
-    if (!std::isnan(found)) return found;
-    return first_nonnegative(r, mid, s1, depth + 1);
-}
-
-// First s in [s_from, 1] with p(s) >= 0, where p starts below 0 or, on the
-// wall (p = 0 within round-off), heads back (p' < 0): the start does not count then.
-double first_reach(const double* c, double s_from) {
-    double q[6];
-    std::copy(c, c + 6, q);
-    if (s_from > 0.0) {  // re-centre: q(u) = p(s_from + (1 - s_from) u)
-        double shifted[6] = {};
-        const double a = s_from, w = 1.0 - s_from;
-        // Taylor expansion at a, scaled by w^k.
-        double coef[6];
-        std::copy(c, c + 6, coef);
-        double scale = 1.0;
-        for (int k = 0; k < 6; ++k) {
-            shifted[k] = eval(coef, a) * scale;
-            // derivative / (k + 1)
-            for (int i = 0; i < 5 - k; ++i)
-                coef[i] = coef[i + 1] * static_cast<double>(i + 1) / static_cast<double>(k + 1);
-            coef[5 - k] = 0.0;
-            scale *= w;
-        }
-        std::copy(shifted, shifted + 6, q);
-    }
-    if (q[0] >= 0.0) {
-        const bool heading_out = q[1] > 0.0 || (q[1] == 0.0 && q[2] > 0.0);
-        if (heading_out) return s_from;
-        q[0] = -std::numeric_limits<double>::min();
-    }
-    double b[6];
-    to_bernstein(q, b);
-    const double u = first_nonnegative(b, 0.0, 1.0, 0);
-    return std::isnan(u) ? u : s_from + (1.0 - s_from) * u;
-}
+using quintic::deriv;
+using quintic::eval;
+using quintic::first_reach;
+using quintic::to_bernstein;
 
 }  // namespace
 
@@ -115,10 +48,11 @@ FlightState DragFlightLaw::stokes_uniform(const Vec3& x, const Vec3& v, double r
     return {x + w * tau + (v - w) * (T * grow), w + (v - w) * decay};
 }
 
-DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, double r, double h_try,
+// From the state (x, v) at t, where x'' = a.
+DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, const Vec3& a, double r, double h_try,
                                     std::uint32_t index) const {
     auto f = [&](const Vec3& px, const Vec3& pv) { return acceleration(px, pv, r); };
-    Vec3 x1, v1, a0 = f(x, v), a1;
+    Vec3 x1, v1, a0 = a, a1;
     double h = std::min(h_try, max_piece_s), h_next = h;
     if (closed_form_) {
         const FlightState e = stokes_uniform(x, v, r, h);
@@ -126,6 +60,11 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, doub
         v1 = e.velocity;
         a1 = f(x1, v1);
     } else {
+        // A step ends just past the flow's next kink, if one is near: the one after starts smooth.
+        const double h_free = h;
+        const double kink = drag_.flow->time_to_kink(x, v, a0, h);
+        const bool at_kink = kink + kink_overshoot_s < h;
+        if (at_kink) h = kink + kink_overshoot_s;
         for (int attempt = 0;; ++attempt) {
             // Dormand-Prince 5(4): y' = (v, a(x, v)).
             const Vec3 kx1 = v, kv1 = a0;
@@ -165,7 +104,8 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, doub
                 x1 = xn;
                 v1 = vn;
                 a1 = kv7;
-                h_next = std::min(h * factor, max_piece_s);
+                // Not shortened for accuracy at a kink: go on with the step it would have taken.
+                h_next = std::min(at_kink && attempt == 0 ? std::max(h * factor, h_free) : h * factor, max_piece_s);
                 break;
             }
             h *= factor;
@@ -177,6 +117,7 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, doub
     p.h_next = h_next;
     p.radius_m = r;
     p.index = index;
+    p.a_end = a1;
     for (int k = 0; k < 3; ++k) {
         const double P0 = get(x, k), V = h * get(v, k), A = h * h * get(a0, k);
         const double D = get(x1, k) - P0, W = h * get(v1, k), B = h * h * get(a1, k);
@@ -197,11 +138,13 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, doub
 }
 
 DragPiece DragFlightLaw::first_piece(double t, const Vec3& x, const Vec3& v, double radius_m) const {
-    return piece_from(t, x, v, radius_m, first_step_s, 0);
+    return piece_from(t, x, v, acceleration(x, v, radius_m), radius_m, first_step_s, 0);
 }
 
 DragPiece DragFlightLaw::next_piece(const DragPiece& p) const {
-    return piece_from(p.t1(), position(p, p.t1()), velocity(p, p.t1()), p.radius_m, p.h_next, p.index + 1);
+    // The step's last stage is the next one's first (Dormand-Prince's FSAL): the
+    // end state and the Hermite polynomial's value at s = 1 differ by round-off.
+    return piece_from(p.t1(), position(p, p.t1()), velocity(p, p.t1()), p.a_end, p.radius_m, p.h_next, p.index + 1);
 }
 
 Vec3 DragFlightLaw::position(const DragPiece& p, double t) const {
@@ -359,7 +302,13 @@ AccelerationBox DragFlightLaw::relative_acceleration_box(const DragPiece& p, con
 }
 
 void DragPath::plan(const DragFlightLaw& law, const DragPiece& first, double t_from, const DomainBox& box,
-                    std::size_t max_pieces) {
+                    std::size_t max_pieces, Pool* pool) {
+    if (pool && pieces_.capacity() == 0 && !pool->pieces_.empty()) {
+        pieces_.swap(pool->pieces_.back());
+        starts_.swap(pool->starts_.back());
+        pool->pieces_.pop_back();
+        pool->starts_.pop_back();
+    }
     pieces_.clear();
     starts_.clear();
     pieces_.reserve(max_pieces);
@@ -404,9 +353,18 @@ void DragPath::grow(const DragFlightLaw& law, double t_from, const DomainBox& bo
             pieces_[k].near.include(pieces_[j].ahead);
     for (std::size_t k = pieces_.size() - 1; k-- > 0;) pieces_[k].ahead.include(pieces_[k + 1].ahead);
     hint_ = 0;
+    const DragPiece& first = pieces_.front().piece;
+    tube_ = {t_from, law.position(first, t_from), law.velocity(first, t_from), pieces_.front().ahead.centre(),
+             norm(pieces_.front().ahead.half_extent())};
 }
 
-void DragPath::release() {
+void DragPath::release(Pool* pool) {
+    if (pool && pieces_.capacity() > 0) {
+        pieces_.clear();
+        starts_.clear();
+        pool->pieces_.push_back(std::move(pieces_));
+        pool->starts_.push_back(std::move(starts_));
+    }
     std::vector<Held>().swap(pieces_);
     std::vector<double>().swap(starts_);
     exit_time_ = std::numeric_limits<double>::infinity();

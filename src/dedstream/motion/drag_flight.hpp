@@ -29,6 +29,7 @@ struct DragPiece {
     double t0 = 0.0, h = 0.0;
     double c[3][6] = {};  // per axis, position = sum c_k s^k with s = (t - t0) / h in [0, 1]
     double h_next = 0.0;  // the step the controller proposes after this piece
+    Vec3 a_end;           // x'' at the end, as the step computed it: the next step's first stage (FSAL)
     double radius_m = 0.0;
     std::uint32_t index = 0;  // pieces since the anchor
 
@@ -106,7 +107,7 @@ public:
     static constexpr double max_piece_s = 1e-4;  // keeps the interpolant within 1e-11 m of the path
 
 private:
-    DragPiece piece_from(double t, const Vec3& x, const Vec3& v, double radius_m, double h_try,
+    DragPiece piece_from(double t, const Vec3& x, const Vec3& v, const Vec3& a, double radius_m, double h_try,
                          std::uint32_t index) const;
     Vec3 gravity_;
     Drag drag_;
@@ -124,13 +125,33 @@ private:
 // are those first_piece/next_piece give, so the path is the observers' one.
 class DragPath {
 public:
-    // Plans from `first` on, and looks for the exit after t_from.
+    // The whole held path in a few numbers, for rejecting pairs without
+    // touching the pieces: from t_ref (the plan or extension) to the horizon,
+    // x(t) = x + v tau + c tau^2 / 2 + e, |e| <= half tau^2 / 2 componentwise
+    // (tau = t - t_ref; c, half: centre and half extent of ahead(0)).
+    struct Tube {
+        double t_ref = 0.0;
+        Vec3 x, v, c;
+        double half = 0.0;  // |half extent of ahead(0)|: the error's norm is at most half tau^2 / 2
+    };
+    const Tube& tube() const { return tube_; }
+    struct Held;
+    // The memory of paths no longer needed, for new ones to reuse: a run's
+    // flights would otherwise each allocate theirs, and fault its pages in, anew.
+    class Pool {
+        friend class DragPath;
+        std::vector<std::vector<Held>> pieces_;
+        std::vector<std::vector<double>> starts_;
+    };
+    // Plans from `first` on, and looks for the exit after t_from; memory from
+    // `pool` when the path holds none.
     void plan(const DragFlightLaw& law, const DragPiece& first, double t_from, const DomainBox& box,
-              std::size_t max_pieces);
+              std::size_t max_pieces, Pool* pool = nullptr);
     // Goes on from the last piece (which it keeps, as the one covering the
     // horizon), dropping the pieces before it.
     void extend(const DragFlightLaw& law, const DomainBox& box, std::size_t max_pieces);
-    void release();  // frees the memory (the grain is gone)
+    // Drops the pieces (the grain is gone, or in contact), giving their memory to `pool` (if any, else freeing it).
+    void release(Pool* pool = nullptr);
 
     std::size_t size() const { return pieces_.size(); }
     const DragPiece& piece(std::size_t k) const { return pieces_[k].piece; }
@@ -153,12 +174,14 @@ public:
     // Counts plans and extensions: what an event predicted on the held pieces carries.
     std::uint32_t generation() const { return generation_; }
 
-private:
     struct Held {
         DragPiece piece;
         AccelerationBox ahead, near;  // both start as the piece's own box
     };
+
+private:
     void grow(const DragFlightLaw& law, double t_from, const DomainBox& box, std::size_t max_pieces);
+    Tube tube_;
     std::vector<Held> pieces_;
     // The pieces' start times, apart: index_at searches 8 bytes a piece, not a Held's ~300.
     std::vector<double> starts_;

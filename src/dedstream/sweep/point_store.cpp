@@ -170,18 +170,7 @@ PointStore::Claim PointStore::claim(const SweepPoint& p) {
     if (load(p)) return Claim::done;
     const std::filesystem::path path = claim_path(p);
     for (int attempt = 0; attempt < 8; ++attempt) {
-        const int fd = ::open(path.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
-        if (fd >= 0) {
-            ClaimOwner mine = me_;
-            mine.claimed_unix_s = ClaimOwner::of_this_process().claimed_unix_s;
-            const std::string text = mine.to_json().dump() + "\n";
-            const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-            ::close(fd);
-            if (!written) {
-                std::filesystem::remove(path);
-                throw std::runtime_error(
-                    fmt::format("cannot write the claim {}: {}", path.string(), std::strerror(errno)));
-            }
+        if (create_claim(path)) {
             // Stored between our look and our claim (its claim just removed): nothing to do.
             if (load(p)) {
                 release(p);
@@ -189,12 +178,38 @@ PointStore::Claim PointStore::claim(const SweepPoint& p) {
             }
             return Claim::ours;
         }
-        if (errno != EEXIST)
-            throw std::runtime_error(
-                fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(errno)));
         if (!take_over_if_stale(path)) return load(p) ? Claim::done : Claim::busy;
     }
     return Claim::busy;
+}
+
+// The claim is written whole under a name only we use and linked into place
+// (link fails if the claim exists: the exclusive create, atomic on NFS too),
+// so that it is never seen empty: a worker killed between creating a claim
+// and filling it would otherwise leave one that looks busy for a minute.
+bool PointStore::create_claim(const std::filesystem::path& path) const {
+    ClaimOwner mine = me_;
+    mine.claimed_unix_s = ClaimOwner::of_this_process().claimed_unix_s;
+    const std::string text = mine.to_json().dump() + "\n";
+    const std::filesystem::path mine_path = path.string() + ".new." + unique_suffix();
+    const int fd = ::open(mine_path.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
+    if (fd < 0)
+        throw std::runtime_error(fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(errno)));
+    const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+    const int write_errno = errno;
+    ::close(fd);
+    if (!written) {
+        std::filesystem::remove(mine_path);
+        throw std::runtime_error(
+            fmt::format("cannot write the claim {}: {}", path.string(), std::strerror(write_errno)));
+    }
+    const bool linked = ::link(mine_path.c_str(), path.c_str()) == 0;
+    const int link_errno = errno;
+    std::filesystem::remove(mine_path);
+    if (!linked && link_errno != EEXIST)
+        throw std::runtime_error(
+            fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(link_errno)));
+    return linked;
 }
 
 void PointStore::store(const SweepPoint& p, const nlohmann::json& record) {

@@ -76,6 +76,7 @@ public:
     bool is_stale(const ClaimOwner& owner) const;
 
 private:
+    bool create_claim(const std::filesystem::path& path) const;  // false: the claim exists
     bool take_over_if_stale(const std::filesystem::path& claim);
 
     std::filesystem::path dir_;
