@@ -657,9 +657,11 @@ TEST(VtkField, RunOnTheValidationFieldAsVtkFilesMatchesTheCsv) {
     const nlohmann::ordered_json csv = summary_of(run_case(validation_case(kValidationCsv)));
     EXPECT_EQ(summary_of(run_case(validation_case(vti))).dump(), csv.dump());
     const nlohmann::ordered_json cells = summary_of(run_case(validation_case(vtu)));
-    // Every number of the summary within 1e-6 relative or 1e-9 absolute (mm: 1e-12 m), integers equal but
+    // Every number of the summary within 1e-5 relative or 1e-7 absolute (mm: 1e-10 m), integers equal but
     // the event count (a cost: the fast engine's bounds use max_speed_m_s, padded for cells). The paths
-    // differ by the integrator's tolerance (1e-12 m a step), through velocities that differ by rounding.
+    // differ by the integrator's tolerance (1e-11 m and 1e-8 m/s a step: ~5e-11 m over a flight), through
+    // velocities that differ by rounding and steps placed differently (the grid's node planes are kinks
+    // its steps end at; the cells declare none).
     std::function<void(const nlohmann::ordered_json&, const nlohmann::ordered_json&, const std::string&)> near;
     near = [&](const nlohmann::ordered_json& a, const nlohmann::ordered_json& b, const std::string& at) {
         ASSERT_EQ(a.type(), b.type()) << at;
@@ -669,7 +671,7 @@ TEST(VtkField, RunOnTheValidationFieldAsVtkFilesMatchesTheCsv) {
             ASSERT_EQ(a.size(), b.size()) << at;
             for (std::size_t i = 0; i < a.size(); ++i) near(a[i], b[i], at + "[" + std::to_string(i) + "]");
         } else if (a.is_number_float()) {
-            EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-6 * std::abs(b.get<double>()) + 1e-9) << at;
+            EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-5 * std::abs(b.get<double>()) + 1e-7) << at;
         } else if (at != "summary.events") {
             EXPECT_EQ(a, b) << at;
         }

@@ -12,7 +12,7 @@ namespace dedstream::motion {
 namespace {
 constexpr double never = std::numeric_limits<double>::infinity();
 constexpr double position_tolerance_m = 1e-11;  // per step
-constexpr double velocity_tolerance_m_s = 1e-9;
+constexpr double velocity_tolerance_m_s = 1e-8;
 constexpr double first_step_s = 1e-6;
 // Past a kink of the flow by this much (a parabola through the step's start
 // places a kink to ~3e-8 s): the step straddles it by ~1e-7 s at most, which
@@ -177,7 +177,10 @@ CellExit DragFlightLaw::leave_cell(const DragPiece& p, double t_now, const Vec3&
         for (int i = 0; i < 6; ++i) down[i] = -up[i];
         up[0] -= hi_k;    // >= 0: through the upper wall
         down[0] += lo_k;  // >= 0: through the lower wall
-        const double s_up = first_reach(up, s_from), s_down = first_reach(down, s_from);
+        // A wall the whole piece stays inside of (by its hull) is not reached: no root to look for.
+        const double none = std::numeric_limits<double>::quiet_NaN();
+        const double s_up = *h_max < hi_k ? none : first_reach(up, s_from);
+        const double s_down = *h_min > lo_k ? none : first_reach(down, s_from);
         auto consider = [&](double s, int side) {
             if (std::isnan(s)) return;
             const double tau = std::max(p.t0 + s * p.h - t_now, 0.0);

@@ -5,9 +5,10 @@
 // A piece covers [t0, t0 + h] with the quintic Hermite interpolant of the
 // states (position, velocity, acceleration) at its ends: C2 along the path,
 // evaluated in closed form, and its crossings of planes and cell walls are
-// found exactly (to 1e-12 of the piece) by Bernstein subdivision. The ends
-// come from an adaptive Dormand-Prince 5(4) step (per-step error below 1e-12 m
-// and 1e-10 m/s), or from the closed form for Stokes drag in a uniform gas
+// found exactly (to 1e-13 of the piece: quintic.hpp, Bernstein subdivision
+// and Newton). The ends come from an adaptive Dormand-Prince 5(4) step
+// (per-step error below 1e-11 m and 1e-8 m/s; a step ends just past a kink
+// of the flow), or from the closed form for Stokes drag in a uniform gas
 // (exponential relaxation). A path is a pure function of its anchor state and
 // radius: every piece follows from the previous one alone, so an engine that
 // renews pieces as time goes on and an observer that walks them from the

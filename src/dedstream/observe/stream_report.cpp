@@ -68,7 +68,11 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
     // but its points stay in cache between the walk and the spot sizes, and
     // fresh memory is not page-faulted in plane after plane (blocks of 2e6
     // points made the caustic a quarter of a 10^4-grain run's wall time).
-    constexpr double max_points_per_block = 1e5;
+    // Under gas drag a walk integrates every path again, which costs far more
+    // than the memory: blocks of up to 1.6e7 points (384 MB), one walk up to
+    // 2e5 grains, five for 10^6 (with 10^5-point blocks 10^5 grains took 80
+    // walks, and a 10^6-grain run with the jets spent most of its time in them).
+    const double max_points_per_block = paths.paths_integrated() ? 1.6e7 : 1e5;
     const auto block = static_cast<std::size_t>(
         std::max(1.0, std::floor(max_points_per_block / std::max<double>(1.0, static_cast<double>(paths.grains())))));
     std::vector<TrajectoryRecorder::PlanePoints> points;

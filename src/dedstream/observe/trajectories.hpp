@@ -43,6 +43,8 @@ public:
     // their anchor states (motion/drag_flight.hpp), the engine's own path.
     TrajectoryRecorder(const motion::FlightLaw& law, std::int64_t grains, std::vector<double> planes_m,
                        std::shared_ptr<const motion::DragFlightLaw> drag = nullptr);
+    // Whether free flights are integrated (gas drag): each walk of the paths costs an integration then.
+    bool paths_integrated() const { return drag_ != nullptr; }
 
     void on_grain_inserted(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity,
                            double radius_m) override;
