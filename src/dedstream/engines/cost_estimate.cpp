@@ -34,6 +34,22 @@ constexpr double seconds_per_fast_grain_step = 0.5e-6;
 // slot, its slot-map entry and ~10 neighbour pairs.
 constexpr double reference_bytes_per_grain_in_flight = 512.0;
 constexpr double queued_event_bytes_per_grain_in_flight = 320.0;  // ~10 predictions of 32 bytes
+// With gas drag (gas.model other than "none"), measured by bench/gas_cost and
+// `dedstream run` (one core, default case with the jets): the fast engine
+// integrates every free path (112 us of CPU a grain for 10^6 grains), and the
+// work plane's and caustic's walks integrate them again: the whole run of
+// 10^6 grains took 368 s, rounded up here. The reference engine evaluates
+// the gas at every grain-step: 20x its no-gas cost a grain-step with the
+// jets (5.8x with a uniform gas), taken for every flow.
+constexpr double seconds_per_grain_under_drag = 4.0e-4;
+constexpr double reference_grain_step_factor_under_drag = 20.0;
+// A free path under drag holds up to 8 pieces of ~330 bytes (FastRun::path_pieces,
+// motion::DragPath); every grain of the supply has a DragPath (~150 bytes).
+constexpr double drag_path_bytes_per_grain_in_flight = 8.0 * 330.0;
+constexpr double drag_path_bytes_per_grain = 150.0;
+// The caustic under drag: planes in blocks of up to 1.6e7 points of 24 bytes (observe/stream_report.cpp).
+constexpr double caustic_block_bytes_under_drag = 1.6e7 * 24.0;
+constexpr double caustic_planes = 80.0;
 // k dt is exact, and k -> k dt monotonic, for integer k up to 2^53; keep a margin.
 constexpr double max_grid_steps = 0x1p50;
 // The fast engine's falling-frame coordinates round off by ~4 ulps of their
@@ -160,6 +176,11 @@ double memory_bytes(const model::Case& c, const RunDemand& d, const CostEstimate
     } else {
         bytes += e.grains_in_flight * reference_bytes_per_grain_in_flight;
     }
+    if (c.gas.model != model::GasModel::none) {
+        if (c.run.engine == model::EngineKind::fast)
+            bytes += G * drag_path_bytes_per_grain + e.grains_in_flight * drag_path_bytes_per_grain_in_flight;
+        bytes += std::min(caustic_planes * G * 24.0, caustic_block_bytes_under_drag);
+    }
     return bytes;
 }
 
@@ -198,9 +219,11 @@ CostEstimate estimate_cost(const model::Case& c, const RunDemand& d, bool keep_c
         e.events = G * fast_events_per_grain(c, e.crossing_s) + std::min(e.grid_steps, 0.5 * contact_grain_steps);
         e.grain_steps = contact_grain_steps;
         e.seconds = e.events * seconds_per_event + e.grain_steps * seconds_per_fast_grain_step;
+        if (c.gas.model != model::GasModel::none) e.seconds += G * seconds_per_grain_under_drag;
     } else {
         e.grain_steps = G * (e.crossing_s / e.timestep_s) + contact_grain_steps;
-        e.seconds = e.grain_steps * seconds_per_reference_grain_step;
+        e.seconds = e.grain_steps * seconds_per_reference_grain_step *
+                    (c.gas.model != model::GasModel::none ? reference_grain_step_factor_under_drag : 1.0);
     }
     e.bytes = memory_bytes(c, d, e, keep_contacts);
     return e;
