@@ -54,6 +54,21 @@ else()
                  "-DDEDSTREAM_WITH_VTK=ON with libvtk9-dev adds VTK files and OpenFOAM cases)")
 endif()
 
+# OpenMP for the loops over grains after a run (src/dedstream/core/parallel.hpp: the observers' walks of
+# the paths under gas drag); with GCC it is libgomp, part of the compiler; clang needs libomp-dev. Without it
+# those loops run on one thread, with the same results.
+option(DEDSTREAM_OPENMP "Run the per-grain loops on all cores with OpenMP when it is found" ON)
+set(DEDSTREAM_HAVE_OPENMP OFF)
+if(DEDSTREAM_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  set(DEDSTREAM_HAVE_OPENMP ${OpenMP_CXX_FOUND})
+endif()
+if(DEDSTREAM_HAVE_OPENMP)
+  message(STATUS "dedstream: per-grain loops with OpenMP ${OpenMP_CXX_VERSION}")
+else()
+  message(STATUS "dedstream: per-grain loops on one thread (no OpenMP found, or DEDSTREAM_OPENMP=OFF)")
+endif()
+
 # Link-time optimisation lets the event loop inline the contact and geometry
 # helpers that live in other files (measured in bench/engine_compare). Only
 # the shipped binary is linked with it: the library is compiled to fat LTO

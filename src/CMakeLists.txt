@@ -20,6 +20,9 @@ target_include_directories(dedstream_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURREN
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dedstream_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ZLIB::ZLIB)
+if(DEDSTREAM_HAVE_OPENMP)
+  target_link_libraries(dedstream_lib PRIVATE OpenMP::OpenMP_CXX)  # core/parallel.hpp
+endif()
 # Installed and exported as dedstream::dedstream (cmake/install.cmake).
 set_target_properties(dedstream_lib PROPERTIES OUTPUT_NAME dedstream EXPORT_NAME dedstream POSITION_INDEPENDENT_CODE ON)
 add_library(dedstream::dedstream ALIAS dedstream_lib)

@@ -154,7 +154,8 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (by_class) observers.add(classes);
     std::vector<double> watched = caustic_planes_m(c);
     watched.insert(watched.end(), c.domain.standoffs_m.begin(), c.domain.standoffs_m.end());
-    observe::TrajectoryRecorder paths(motion::FlightLaw::of(c), grains, watched, gas::drag_law_of(c));
+    observe::TrajectoryRecorder paths(motion::FlightLaw::of(c), grains, watched, gas::drag_law_of(c),
+                                      c.domain.standoffs_m);
     observers.add(fractions);
     observers.add(rebounds);
     if (options.work_plane) observers.add(paths);

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "dedstream/core/parallel.hpp"
+#include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/simulation.hpp"
@@ -249,4 +252,185 @@ TEST(Trajectories, ContactDriftsGoOnlyToObserversThatWantThem) {
     o.work_plane = false;
     ASSERT_GT(run_case(c, o).contacts, 0);
     EXPECT_GT(in_run.calls, 0);
+}
+
+namespace {
+
+// The jets at the densest point: many contacts, so drift crossings and
+// onsets inside the caustic's planes.
+model::Case jets_with_contacts(std::int64_t grains) {
+    toml::table t;
+    io::apply_override(t, "powder.grains=" + std::to_string(grains));
+    io::apply_override(t, "gas.model=\"jets\"");
+    io::apply_override(t, "process.carrier_gas_l_min=2");
+    io::apply_override(t, "powder.radius_um=7.5");
+    return io::build_case(t);
+}
+
+std::vector<double> watched_planes(const model::Case& c) {
+    std::vector<double> w = caustic_planes_m(c);
+    w.insert(w.end(), c.domain.standoffs_m.begin(), c.domain.standoffs_m.end());
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+    return w;
+}
+
+}  // namespace
+
+// Under gas drag finish() keeps every watched plane's first crossings from one
+// walk of each path: the stand-offs' (kept in full) are the one-grain search's
+// to the bit, the other planes' points within single precision.
+TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSearchedOnes) {
+    const model::Case c = jets_with_contacts(500);
+    const std::vector<double> planes = watched_planes(c);
+    TrajectoryRecorder rec(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+                           c.domain.standoffs_m);
+    RunOptions o;
+    o.work_plane = false;
+    o.observers = {&rec};
+    const RunResult r = run_case(c, o);
+    ASSERT_GT(r.contacts, 50);
+    ASSERT_TRUE(rec.paths_integrated());
+    rec.finish();
+    EXPECT_FALSE(rec.paths_integrated());
+    // The stand-offs: for_each_first_crossing from the kept table against first_crossing's walk.
+    for (const double s : c.domain.standoffs_m) {
+        std::int64_t seen = 0;
+        rec.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
+            const auto walked = rec.first_crossing(g, s);
+            ASSERT_TRUE(walked) << "grain " << g;
+            EXPECT_EQ(t, walked->time_s);
+            EXPECT_EQ(x.x, walked->position.x);
+            EXPECT_EQ(x.y, walked->position.y);
+            EXPECT_EQ(x.z, walked->position.z);
+            EXPECT_EQ(v.x, walked->velocity.x);
+            EXPECT_EQ(v.z, walked->velocity.z);
+            ++seen;
+        });
+        std::int64_t crossing = 0;
+        for (std::int64_t g = 0; g < rec.grains(); ++g) crossing += rec.first_crossing(g, s) ? 1 : 0;
+        EXPECT_EQ(seen, crossing) << "plane " << s;
+        EXPECT_GT(seen, 400);
+    }
+    // Every watched plane's points; those crossed first inside a contact (on a drift) counted.
+    std::vector<TrajectoryRecorder::PlanePoints> points;
+    rec.first_crossing_points(planes, points);
+    ASSERT_EQ(points.size(), planes.size());
+    std::int64_t compared = 0;
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+        std::size_t at = 0;
+        for (std::int64_t g = 0; g < rec.grains(); ++g) {
+            const auto walked = rec.first_crossing(g, planes[k]);
+            if (!walked) continue;
+            ASSERT_LT(at, points[k].size()) << "plane " << planes[k];
+            const TrajectoryRecorder::PlanePoint& p = points[k][at++];
+            ASSERT_EQ(p.grain, g);
+            const double ulp = std::ldexp(1.0, -24);
+            EXPECT_LE(std::abs(p.x - walked->position.x), ulp * std::abs(walked->position.x)) << planes[k];
+            EXPECT_LE(std::abs(p.y - walked->position.y), ulp * std::abs(walked->position.y)) << planes[k];
+            ++compared;
+        }
+        EXPECT_EQ(at, points[k].size()) << "plane " << planes[k];
+    }
+    EXPECT_GT(compared, 30000);
+}
+
+// The kept crossings do not depend on the thread count: two recorders of one
+// run, finished on one thread and on two, give the same numbers to the bit.
+TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSameOnOneThreadAndOnTwo) {
+    const model::Case c = jets_with_contacts(300);
+    const std::vector<double> planes = watched_planes(c);
+    TrajectoryRecorder one(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+                           c.domain.standoffs_m);
+    TrajectoryRecorder two(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+                           c.domain.standoffs_m);
+    RunOptions o;
+    o.work_plane = false;
+    o.observers = {&one, &two};
+    run_case(c, o);
+    const int threads = parallel_threads();
+    set_parallel_threads(1);
+    one.finish();
+    set_parallel_threads(2);
+    two.finish();
+    set_parallel_threads(threads);
+    std::vector<TrajectoryRecorder::PlanePoints> a, b;
+    one.first_crossing_points(planes, a);
+    two.first_crossing_points(planes, b);
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t points = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].size(), b[k].size());
+        for (std::size_t i = 0; i < a[k].size(); ++i) {
+            EXPECT_EQ(a[k][i].grain, b[k][i].grain);
+            EXPECT_EQ(a[k][i].x, b[k][i].x);
+            EXPECT_EQ(a[k][i].y, b[k][i].y);
+        }
+        points += a[k].size();
+    }
+    EXPECT_GT(points, 10000u);
+    std::vector<double> ta, tb;
+    for (const double s : c.domain.standoffs_m) {
+        one.for_each_first_crossing(s, [&](std::int64_t, double t, const Vec3& x, const Vec3&) {
+            ta.push_back(t);
+            ta.push_back(x.x);
+        });
+        two.for_each_first_crossing(s, [&](std::int64_t, double t, const Vec3& x, const Vec3&) {
+            tb.push_back(t);
+            tb.push_back(x.x);
+        });
+    }
+    EXPECT_EQ(ta, tb);
+}
+
+// Under drag too a contact's drifts carry crossings: the onset's partial
+// drift (its start, the free flight's end at the onset, found only in
+// finish()), the stepper's drifts, then the free flight after the contact;
+// the kept crossings are those the one-grain search finds.
+TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
+    toml::table t;
+    io::apply_override(t, "gas.model=\"uniform\"");
+    io::apply_override(t, "gas.velocity_m_s=[0.0, 0.0, 6.0]");
+    const model::Case c = io::build_case(t);
+    const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3, 6.5e-3};
+    TrajectoryRecorder rec(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
+    rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0}, 15e-6);
+    rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0});
+    ContactRecord contact;
+    contact.grain_i = 0;
+    contact.grain_j = 1;
+    contact.onset_time_s = 0.5e-6;
+    rec.on_contact_began(contact);
+    rec.on_contact_motion(0, 1e-6, {0, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
+    rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
+    rec.on_grain_left(0, 3e-3, {}, {});
+    rec.finish();
+    ASSERT_FALSE(rec.paths_integrated());
+    // The partial drift from the onset (z = 4.9995 mm) to the first step.
+    std::vector<TrajectoryRecorder::PlanePoints> points;
+    rec.first_crossing_points(planes, points);
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+        const auto walked = rec.first_crossing(0, planes[k]);
+        ASSERT_TRUE(walked) << planes[k];
+        ASSERT_EQ(points[k].size(), 1u) << planes[k];
+        EXPECT_LE(std::abs(points[k][0].x - walked->position.x), std::ldexp(std::abs(walked->position.x), -24))
+            << planes[k];  // single precision
+    }
+    const auto partial = rec.first_crossing(0, 4.99955e-3);
+    EXPECT_GT(partial->time_s, 0.5e-6);
+    EXPECT_LT(partial->time_s, 1e-6);
+    // The stepper's drift, kept in full: on the drift line, as without gas.
+    std::int64_t visited = 0;
+    rec.for_each_first_crossing(5e-3, [&](std::int64_t g, double time, const Vec3& x, const Vec3& v) {
+        ++visited;
+        EXPECT_EQ(g, 0);
+        const double u = (5e-3 - 4.9996e-3) / (5.0006e-3 - 4.9996e-3);
+        EXPECT_NEAR(time, 1e-6 + u * 1e-6, 1e-18);
+        EXPECT_NEAR(x.x, u * 2e-6, 1e-18);
+        EXPECT_NEAR(v.x, 2.0, 1e-9);
+    });
+    EXPECT_EQ(visited, 1);
+    // The free flight after the contact, sideways at 1 m/s: 0.5 mm down at ~0.5 ms.
+    EXPECT_GT(points[2][0].x, 1e-4);
+    EXPECT_GT(rec.first_crossing(0, 5.5e-3)->time_s, 2e-6);
 }

@@ -37,19 +37,21 @@ constexpr double queued_event_bytes_per_grain_in_flight = 320.0;  // ~10 predict
 // With gas drag (gas.model other than "none"), measured by bench/gas_cost and
 // `dedstream run` (one core, default case with the jets): the fast engine
 // integrates every free path (112 us of CPU a grain for 10^6 grains), and the
-// work plane's and caustic's walks integrate them again: the whole run of
-// 10^6 grains took 368 s, rounded up here. The reference engine evaluates
+// recorder walks them once more for the work plane's and the caustic's
+// crossings (on all cores): the whole run of 10^6 grains took 252 s of wall
+// time (283 s of CPU; 349 s before that walk was one), rounded. The reference engine evaluates
 // the gas at every grain-step: 20x its no-gas cost a grain-step with the
 // jets (5.8x with a uniform gas), taken for every flow.
-constexpr double seconds_per_grain_under_drag = 4.0e-4;
+constexpr double seconds_per_grain_under_drag = 2.5e-4;
 constexpr double reference_grain_step_factor_under_drag = 20.0;
 // A free path under drag holds up to 8 pieces of ~330 bytes (FastRun::path_pieces,
 // motion::DragPath); every grain of the supply has a DragPath (~150 bytes).
 constexpr double drag_path_bytes_per_grain_in_flight = 8.0 * 330.0;
 constexpr double drag_path_bytes_per_grain = 150.0;
-// The caustic under drag: planes in blocks of up to 1.6e7 points of 24 bytes (observe/stream_report.cpp).
-constexpr double caustic_block_bytes_under_drag = 1.6e7 * 24.0;
-constexpr double caustic_planes = 80.0;
+// The crossings the recorder keeps under drag (observe/trajectories.hpp): per
+// grain, 8 bytes for each of the caustic's planes, 56 for each stand-off.
+constexpr double kept_point_bytes = 8.0;
+constexpr double kept_crossing_bytes = 56.0;
 // k dt is exact, and k -> k dt monotonic, for integer k up to 2^53; keep a margin.
 constexpr double max_grid_steps = 0x1p50;
 // The fast engine's falling-frame coordinates round off by ~4 ulps of their
@@ -179,7 +181,11 @@ double memory_bytes(const model::Case& c, const RunDemand& d, const CostEstimate
     if (c.gas.model != model::GasModel::none) {
         if (c.run.engine == model::EngineKind::fast)
             bytes += G * drag_path_bytes_per_grain + e.grains_in_flight * drag_path_bytes_per_grain_in_flight;
-        bytes += std::min(caustic_planes * G * 24.0, caustic_block_bytes_under_drag);
+        // The caustic's planes: at most one every observe.caustic_step_mm down to the domain's depth.
+        const double step = c.observe.caustic_step_m;
+        const double planes = step > 0.0 ? std::floor(c.domain.depth_m / step) : 0.0;
+        bytes +=
+            G * (planes * kept_point_bytes + static_cast<double>(c.domain.standoffs_m.size()) * kept_crossing_bytes);
     }
     return bytes;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <vector>
 
 #include "dedstream/core/sphere.hpp"
@@ -28,59 +27,29 @@ Sample sample_of(const TrajectoryRecorder& paths, double density, auto&& keep) {
     return s;
 }
 
-// A stand-off's first crossings, in for_each_first_crossing's order.
-struct FirstCrossing {
-    std::int64_t grain;
-    double time_s;
-    Vec3 position, velocity;
-};
-using StandoffCrossings = std::vector<std::vector<FirstCrossing>>;  // per stand-off
-
-std::vector<FirstCrossing> first_crossings(const TrajectoryRecorder& paths, double z) {
-    std::vector<FirstCrossing> out;
+// Under gas drag the recorder's finish() has kept the stand-offs' and the
+// caustic's crossings (one walk of the paths for all): every search below
+// reads them. Without drag a search is a parabola's root per grain.
+std::vector<PlaneSample> crossings_at(const TrajectoryRecorder& paths, double z, double density, const Sample& s,
+                                      std::vector<Crossing>* kept) {
+    std::vector<PlaneSample> out;
+    out.reserve(s.grains.size());
     paths.for_each_first_crossing(z, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
-        out.push_back({g, t, x, v});
+        if (!s.in[static_cast<std::size_t>(g)]) return;
+        out.push_back({x.x, x.y, sphere_mass_kg(density, paths.radius_m(g)), g, v.x, v.y, v.z});
+        if (kept) kept->push_back({g, t, x, v, paths.contacts_before(g, t)});
     });
     return out;
 }
 
-// Under gas drag every search of the crossings integrates every path again:
-// the stand-offs' crossings are found once and shared by the whole run's
-// work plane, the steady state's and the size classes' (2 walks instead of
-// 4 or more). Without drag a search is cheap and holding them all is not.
-std::optional<StandoffCrossings> shared_crossings(const TrajectoryRecorder& paths,
-                                                  const StreamReportSettings& settings) {
-    if (!paths.paths_integrated()) return std::nullopt;
-    StandoffCrossings c;
-    for (double z : settings.standoffs_m) c.push_back(first_crossings(paths, z));
-    return c;
-}
-
-std::vector<PlaneSample> crossings_at(const TrajectoryRecorder& paths, const std::vector<FirstCrossing>& crossings,
-                                      double density, const Sample& s, std::vector<Crossing>* kept) {
-    std::vector<PlaneSample> out;
-    out.reserve(s.grains.size());
-    for (const FirstCrossing& c : crossings) {
-        const std::int64_t g = c.grain;
-        if (!s.in[static_cast<std::size_t>(g)]) continue;
-        const Vec3& x = c.position;
-        const Vec3& v = c.velocity;
-        out.push_back({x.x, x.y, sphere_mass_kg(density, paths.radius_m(g)), g, v.x, v.y, v.z});
-        if (kept) kept->push_back({g, c.time_s, x, v, paths.contacts_before(g, c.time_s)});
-    }
-    return out;
-}
-
-std::vector<PlaneReport> measure_planes(const TrajectoryRecorder& paths, const std::optional<StandoffCrossings>& shared,
-                                        const Sample& s, const StreamReportSettings& settings,
+std::vector<PlaneReport> measure_planes(const TrajectoryRecorder& paths, const Sample& s,
+                                        const StreamReportSettings& settings,
                                         std::vector<std::vector<Crossing>>* kept) {
     std::vector<PlaneReport> out;
-    for (std::size_t k = 0; k < settings.standoffs_m.size(); ++k) {
-        const double z = settings.standoffs_m[k];
+    for (const double z : settings.standoffs_m) {
         std::vector<Crossing>* keep = nullptr;
         if (kept) keep = &kept->emplace_back();
-        const auto hits = shared ? crossings_at(paths, (*shared)[k], settings.density_kg_m3, s, keep)
-                                 : crossings_at(paths, first_crossings(paths, z), settings.density_kg_m3, s, keep);
+        const auto hits = crossings_at(paths, z, settings.density_kg_m3, s, keep);
         out.push_back({z, measure_work_plane(hits, s.grains, settings.work_plane)});
     }
     return out;
@@ -103,11 +72,8 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
     // but its points stay in cache between the walk and the spot sizes, and
     // fresh memory is not page-faulted in plane after plane (blocks of 2e6
     // points made the caustic a quarter of a 10^4-grain run's wall time).
-    // Under gas drag a walk integrates every path again, which costs far more
-    // than the memory: blocks of up to 1.6e7 points (384 MB), one walk up to
-    // 2e5 grains, five for 10^6 (with 10^5-point blocks 10^5 grains took 80
-    // walks, and a 10^6-grain run with the jets spent most of its time in them).
-    const double max_points_per_block = paths.paths_integrated() ? 1.6e7 : 1e5;
+    // (Under gas drag the blocks are copies of the points the recorder kept.)
+    const double max_points_per_block = 1e5;
     const auto block = static_cast<std::size_t>(
         std::max(1.0, std::floor(max_points_per_block / std::max<double>(1.0, static_cast<double>(paths.grains())))));
     std::vector<TrajectoryRecorder::PlanePoints> points;
@@ -142,8 +108,8 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
     return c;
 }
 
-SteadyStateReport steady_state_of(const TrajectoryRecorder& paths, const std::optional<StandoffCrossings>& shared,
-                                  const CollidedFraction& collided, const StreamReportSettings& settings) {
+SteadyStateReport steady_state_of(const TrajectoryRecorder& paths, const CollidedFraction& collided,
+                                  const StreamReportSettings& settings) {
     SteadyStateReport s;
     s.flight_time_s = settings.flight_time_s;
     double first = std::numeric_limits<double>::infinity(), last = -first;
@@ -168,7 +134,7 @@ SteadyStateReport steady_state_of(const TrajectoryRecorder& paths, const std::op
         s.standard_error.push_back(s.grains > 0 ? std::sqrt(2.0 * f * (1.0 - f) / static_cast<double>(s.grains))
                                                 : std::numeric_limits<double>::quiet_NaN());
     }
-    if (s.grains > 0) s.work_plane = measure_planes(paths, shared, sample, settings, nullptr);
+    if (s.grains > 0) s.work_plane = measure_planes(paths, sample, settings, nullptr);
     return s;
 }
 
@@ -178,12 +144,11 @@ StreamReport make_stream_report(const TrajectoryRecorder& paths, const CollidedF
                                 const StreamReportSettings& settings) {
     StreamReport r;
     const Sample all = sample_of(paths, settings.density_kg_m3, [](std::int64_t) { return true; });
-    const std::optional<StandoffCrossings> shared = shared_crossings(paths, settings);
-    r.work_plane = measure_planes(paths, shared, all, settings, settings.keep_crossings ? &r.crossings : nullptr);
+    r.work_plane = measure_planes(paths, all, settings, settings.keep_crossings ? &r.crossings : nullptr);
     if (settings.keep_crossings)
         for (std::int64_t g = 0; g < paths.grains(); ++g) r.grain_radius_m.push_back(paths.radius_m(g));
     r.caustic = caustic_of(paths, all, settings);
-    r.steady_state = steady_state_of(paths, shared, collided, settings);
+    r.steady_state = steady_state_of(paths, collided, settings);
     for (std::size_t k = 0; k < settings.classes && settings.grain_class; ++k) {
         const auto& of = *settings.grain_class;
         const Sample in_class = sample_of(paths, settings.density_kg_m3, [&](std::int64_t g) {
@@ -195,7 +160,7 @@ StreamReport make_stream_report(const TrajectoryRecorder& paths, const CollidedF
         if (!all.grains.empty())
             own.work_plane.insertion_rate_per_s *=
                 static_cast<double>(in_class.grains.size()) / static_cast<double>(all.grains.size());
-        r.class_work_plane.push_back(measure_planes(paths, shared, in_class, own, nullptr));
+        r.class_work_plane.push_back(measure_planes(paths, in_class, own, nullptr));
     }
     return r;
 }

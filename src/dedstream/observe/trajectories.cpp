@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "dedstream/core/parallel.hpp"
+
 namespace dedstream::observe {
 
 namespace {
@@ -11,7 +13,8 @@ constexpr double never = std::numeric_limits<double>::infinity();
 }
 
 TrajectoryRecorder::TrajectoryRecorder(const motion::FlightLaw& law, std::int64_t grains, std::vector<double> planes_m,
-                                       std::shared_ptr<const motion::DragFlightLaw> drag)
+                                       std::shared_ptr<const motion::DragFlightLaw> drag,
+                                       std::vector<double> full_planes_m)
     : law_(law),
       drag_(std::move(drag)),
       planes_(std::move(planes_m)),
@@ -23,9 +26,15 @@ TrajectoryRecorder::TrajectoryRecorder(const motion::FlightLaw& law, std::int64_
       onset_position_(static_cast<std::size_t>(grains)),
       onset_time_(static_cast<std::size_t>(grains), 0.0),
       onsets_(static_cast<std::size_t>(grains)),
-      next_plane_(static_cast<std::size_t>(grains), 0) {
+      next_plane_(static_cast<std::size_t>(grains), 0),
+      onset_deferred_(static_cast<std::size_t>(grains), 0) {
     std::sort(planes_.begin(), planes_.end());
     planes_.erase(std::unique(planes_.begin(), planes_.end()), planes_.end());
+    full_index_.assign(planes_.size(), no_index);
+    std::size_t rows = 0;
+    for (std::size_t k = 0; k < planes_.size(); ++k)
+        if (std::find(full_planes_m.begin(), full_planes_m.end(), planes_[k]) != full_planes_m.end())
+            full_index_[k] = rows++;
     // Room for two free flights a grain (one without contacts, a few with):
     // the list then grows once or never, where doubling from empty copied it
     // ~20 times and page-faulted each new copy in (reserved pages cost nothing
@@ -60,9 +69,10 @@ void TrajectoryRecorder::on_contact_began(const ContactRecord& c) {
         const auto g = static_cast<std::size_t>(grain);
         if (open_[g]) {
             // The free flight ends at the onset; the drift from here to the
-            // first overlapping step is checked with the first reported drift.
+            // first overlapping step is checked with the first reported drift
+            // (under drag in finish(), where the onset's position is found).
             const Piece& p = pieces_[static_cast<std::size_t>(last_[g])];
-            onset_position_[g] = free_position(p, c.onset_time_s - p.t0);
+            if (!drag_) onset_position_[g] = free_position(p, c.onset_time_s - p.t0);
             onset_time_[g] = c.onset_time_s;
             onset_pending_[g] = 1;
             close_free_flight(grain, c.onset_time_s);
@@ -76,16 +86,43 @@ void TrajectoryRecorder::on_contact_motion(std::int64_t grain, double t0_s, cons
     const auto g = static_cast<std::size_t>(grain);
     if (onset_pending_[g]) {
         onset_pending_[g] = 0;
-        if (t0_s > onset_time_[g]) check_drift(grain, onset_time_[g], onset_position_[g], t0_s, x0);
+        if (t0_s > onset_time_[g]) onset_drift(grain, t0_s, x0);
     }
     check_drift(grain, t0_s, x0, t1_s, x1);
+}
+
+// The drift from a contact's onset (where the free flight ended) to (t1, x1).
+void TrajectoryRecorder::onset_drift(std::int64_t grain, double t1, const Vec3& x1) {
+    const auto g = static_cast<std::size_t>(grain);
+    if (!drag_) {
+        check_drift(grain, onset_time_[g], onset_position_[g], t1, x1);
+        return;
+    }
+    deferred_onsets_.push_back({grain, static_cast<std::size_t>(last_[g]), onset_time_[g], t1, x1});
+}
+
+// Every deferred onset drift, checked as it would have been during the run:
+// check_drift's crossings depend on the contacts begun before each crossing,
+// and any contact recorded later began later than the drift's end.
+void TrajectoryRecorder::resolve_deferred_onsets() {
+    std::vector<Vec3> onset(deferred_onsets_.size());
+    parallel_for(static_cast<std::int64_t>(onset.size()), [&](std::int64_t k) {
+        const DeferredOnsetDrift& d = deferred_onsets_[static_cast<std::size_t>(k)];
+        const Piece& p = pieces_[d.piece];
+        onset[static_cast<std::size_t>(k)] = free_position(p, d.onset_time_s - p.t0);
+    });
+    for (std::size_t k = 0; k < onset.size(); ++k) {
+        const DeferredOnsetDrift& d = deferred_onsets_[k];
+        check_drift(d.grain, d.onset_time_s, onset[k], d.t1_s, d.x1);
+    }
+    deferred_onsets_ = {};
 }
 
 void TrajectoryRecorder::on_grain_left(std::int64_t grain, double time_s, const Vec3& position, const Vec3&) {
     const auto g = static_cast<std::size_t>(grain);
     if (onset_pending_[g]) {  // left during the step of its contact's onset
         onset_pending_[g] = 0;
-        if (time_s > onset_time_[g]) check_drift(grain, onset_time_[g], onset_position_[g], time_s, position);
+        if (time_s > onset_time_[g]) onset_drift(grain, time_s, position);
     }
     close_free_flight(grain, time_s);
 }
@@ -110,6 +147,7 @@ void TrajectoryRecorder::check_drift(std::int64_t grain, double t0, const Vec3& 
 }
 
 void TrajectoryRecorder::finish() {
+    resolve_deferred_onsets();  // while pieces_ is in recording order
     // Each grain's pieces together, in time order (they were appended in
     // time order, so a stable sort by grain keeps it).
     std::stable_sort(pieces_.begin(), pieces_.end(), [](const Piece& a, const Piece& b) { return a.grain < b.grain; });
@@ -138,6 +176,103 @@ void TrajectoryRecorder::finish() {
         const DriftCrossing &p = drift_crossings_[a], &q = drift_crossings_[b];
         return p.grain != q.grain ? p.grain < q.grain : p.time_s != q.time_s ? p.time_s < q.time_s : p.plane < q.plane;
     });
+    drift_begin_.assign(last_.size() + 1, 0);
+    for (const DriftCrossing& c : drift_crossings_) ++drift_begin_[static_cast<std::size_t>(c.grain) + 1];
+    for (std::size_t g = 0; g < last_.size(); ++g) drift_begin_[g + 1] += drift_begin_[g];
+    if (drag_) keep_first_crossings();
+}
+
+// Under drag a search of the crossings integrates every path again, and a
+// run's report searches the stand-offs and the caustic's 80 planes (seven
+// walks at 10^6 grains, twice the engine's time): one walk of each grain's
+// path finds them all, on all cores.
+void TrajectoryRecorder::keep_first_crossings() {
+    const std::size_t grains = last_.size();
+    std::size_t rows = 0;
+    for (std::size_t k = 0; k < planes_.size(); ++k) rows += kept_in_full(k) ? 1 : 0;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    kept_full_.assign(rows * grains, KeptCrossing{nan, {}, {}});
+    const float fnan = std::numeric_limits<float>::quiet_NaN();
+    kept_points_.assign(planes_.size() * grains, KeptPoint{fnan, fnan});
+    parallel_for(static_cast<std::int64_t>(grains),
+                 [&](std::int64_t g) { keep_first_crossings_of(static_cast<std::size_t>(g)); });
+    kept_ = true;
+}
+
+double TrajectoryRecorder::first_free_crossing(std::size_t gr, double s, motion::FlightState& state) const {
+    for (std::size_t k = begin_[gr]; k < begin_[gr + 1]; ++k) {
+        const Piece& p = pieces_[k];
+        if (!may_cross(p, s)) continue;
+        const motion::DragFlightLaw::PlaneCrossing c = free_crossing(p, s);
+        if (c.tau < never) {
+            state = c.state;
+            return p.t0 + c.tau;
+        }
+    }
+    return never;
+}
+
+bool TrajectoryRecorder::first_crossing_with_state(std::size_t gr, std::size_t plane, const std::size_t* drifts,
+                                                   std::size_t drift_count, KeptCrossing& out) const {
+    motion::FlightState free{};
+    double best = first_free_crossing(gr, planes_[plane], free);
+    if (best < never) out = {best, free.position, free.velocity};
+    for (std::size_t d = 0; d < drift_count; ++d) {  // in time order: the first of this plane is its earliest
+        const DriftCrossing& c = drift_crossings_[drifts[d]];
+        if (c.plane != plane) continue;
+        if (c.time_s < best) {
+            best = c.time_s;
+            out = {c.time_s, c.position, c.velocity};
+        }
+        break;
+    }
+    return best < never;
+}
+
+// As first_points_along_path, for every watched plane, with the times and
+// velocities for_each_first_crossing gives (the same pieces, roots and
+// sums, so the same numbers to the bit).
+void TrajectoryRecorder::keep_first_crossings_of(std::size_t gr) {
+    const std::size_t grains = last_.size();
+    const std::size_t* drifts = drift_by_grain_.data() + drift_begin_[gr];
+    const std::size_t drift_count = drift_begin_[gr + 1] - drift_begin_[gr];
+    auto record = [&](std::size_t k, double t, const Vec3& x, const Vec3& v) {
+        if (kept_in_full(k))
+            kept_full_[full_index_[k] * grains + gr] = {t, x, v};
+        else
+            kept_points_[k * grains + gr] = {static_cast<float>(x.x), static_cast<float>(x.y)};
+    };
+    // Planes at or above the start (rare: a plane through an outlet disc), or
+    // a grain that never flew free: one plane at a time.
+    const double z_start = begin_[gr] < begin_[gr + 1] ? pieces_[begin_[gr]].x0.z : never;
+    std::size_t next = 0;
+    KeptCrossing c{};
+    for (; next < planes_.size() && planes_[next] <= z_start; ++next)
+        if (first_crossing_with_state(gr, next, drifts, drift_count, c)) record(next, c.time_s, c.position, c.velocity);
+    std::size_t d = 0;
+    auto drifts_until = [&](double t) {  // drift crossings at or before t, in time order
+        for (; d < drift_count && drift_crossings_[drifts[d]].time_s <= t; ++d) {
+            const DriftCrossing& dc = drift_crossings_[drifts[d]];
+            if (next < planes_.size() && dc.plane == next) record(next++, dc.time_s, dc.position, dc.velocity);
+        }
+    };
+    for (std::size_t k = begin_[gr]; k < begin_[gr + 1] && next < planes_.size(); ++k) {
+        const Piece& p = pieces_[k];
+        drifts_until(p.t0);
+        const double max_tau = p.t1 - p.t0;
+        drag_->walk(p.t0, p.x0, p.v0, radius_m_[gr], [&](const motion::DragPiece& q) {
+            for (; next < planes_.size(); ++next) {
+                const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
+                if (!(tau < never)) break;
+                const double at = q.t0 + tau;
+                if (at - p.t0 > max_tau) return false;  // beyond the flight's end
+                record(next, p.t0 + (at - p.t0), drag_->position(q, at),
+                       kept_in_full(next) ? drag_->velocity(q, at) : Vec3{});
+            }
+            return next < planes_.size() && q.t1() - p.t0 < max_tau;
+        });
+    }
+    drifts_until(never);
 }
 
 std::optional<std::size_t> TrajectoryRecorder::plane_index(double s) const {
@@ -197,17 +332,11 @@ void TrajectoryRecorder::first_crossing_points(double s, std::vector<double>& x,
 
 bool TrajectoryRecorder::first_point(std::size_t gr, double s, const DriftCrossing* drift, double& px,
                                      double& py) const {
-    double t = never;
-    for (std::size_t k = begin_[gr]; k < begin_[gr + 1]; ++k) {
-        const Piece& p = pieces_[k];
-        if (!may_cross(p, s)) continue;
-        const motion::DragFlightLaw::PlaneCrossing c = free_crossing(p, s);
-        if (c.tau < never) {
-            t = p.t0 + c.tau;
-            px = c.state.position.x;
-            py = c.state.position.y;
-            break;
-        }
+    motion::FlightState free{};
+    const double t = first_free_crossing(gr, s, free);
+    if (t < never) {
+        px = free.position.x;
+        py = free.position.y;
     }
     if (drift && drift->time_s < t) {
         px = drift->position.x;
@@ -292,6 +421,25 @@ void TrajectoryRecorder::next_crossings_under_drag(const Piece& p, const std::ve
 
 void TrajectoryRecorder::first_crossing_points(const std::vector<double>& planes, std::vector<PlanePoints>& out) const {
     out.resize(planes.size());
+    if (kept_ && std::all_of(planes.begin(), planes.end(), [&](double s) { return plane_index(s).has_value(); })) {
+        const std::size_t grains = last_.size();
+        for (std::size_t k = 0; k < planes.size(); ++k) {
+            const std::size_t plane = *plane_index(planes[k]);
+            PlanePoints& o = out[k];
+            o.clear();
+            if (kept_in_full(plane)) {
+                const KeptCrossing* row = kept_full_.data() + full_index_[plane] * grains;
+                for (std::size_t g = 0; g < grains; ++g)
+                    if (!std::isnan(row[g].time_s))
+                        o.emplace_back(row[g].position.x, row[g].position.y, static_cast<std::int64_t>(g));
+            } else {
+                const KeptPoint* row = kept_points_.data() + plane * grains;
+                for (std::size_t g = 0; g < grains; ++g)
+                    if (!std::isnan(row[g].x)) o.emplace_back(row[g].x, row[g].y, static_cast<std::int64_t>(g));
+            }
+        }
+        return;
+    }
     std::vector<std::size_t> watched(planes.size());
     for (std::size_t k = 0; k < planes.size(); ++k) {
         const auto index = plane_index(planes[k]);

@@ -40,11 +40,19 @@ class TrajectoryRecorder final : public Observer {
 public:
     // `planes_m`: the planes to watch on contact drifts (any order).
     // With gas drag (`drag` set) free flights are walked piece by piece from
-    // their anchor states (motion/drag_flight.hpp), the engine's own path.
+    // their anchor states (motion/drag_flight.hpp), the engine's own path,
+    // and finish() keeps every watched plane's first crossings from one walk
+    // of each grain's path (on all cores: core/parallel.hpp): those of
+    // `full_planes_m` (watched too: the stand-offs) in full, the others' as
+    // points in single precision (within 2^-24 of the coordinate, 1.2e-10 m
+    // at 2 mm off the axis: below the path's own error, 1e-9 m a flight).
     TrajectoryRecorder(const motion::FlightLaw& law, std::int64_t grains, std::vector<double> planes_m,
-                       std::shared_ptr<const motion::DragFlightLaw> drag = nullptr);
-    // Whether free flights are integrated (gas drag): each walk of the paths costs an integration then.
-    bool paths_integrated() const { return drag_ != nullptr; }
+                       std::shared_ptr<const motion::DragFlightLaw> drag = nullptr,
+                       std::vector<double> full_planes_m = {});
+    // Whether a search of a plane's crossings integrates the paths again
+    // (gas drag, until finish() has kept the watched planes' crossings; a
+    // plane not watched always is).
+    bool paths_integrated() const { return drag_ != nullptr && !kept_; }
 
     void on_grain_inserted(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity,
                            double radius_m) override;
@@ -109,6 +117,8 @@ private:
         std::int64_t contacts_before;
     };
     void close_free_flight(std::int64_t grain, double t);
+    // The time of grain's first downward crossing of z = s on its free flights (infinite if none), and the state there.
+    double first_free_crossing(std::size_t grain, double s, motion::FlightState& state) const;
     // One grain's first downward crossing of z = s on its free flights (time
     // and point), merged with drift crossing `drift` if it is earlier.
     bool first_point(std::size_t grain, double s, const DriftCrossing* drift, double& px, double& py) const;
@@ -133,6 +143,35 @@ private:
     void check_drift(std::int64_t grain, double t0, const Vec3& x0, double t1, const Vec3& x1);
     std::optional<std::size_t> plane_index(double s) const;
 
+    // Under drag the free flight's end at a contact's onset is not integrated
+    // while the engine runs (an integration from the flight's anchor: a sixth
+    // of a run with the jets) but in finish(), with the drift from it to the
+    // grain's first step in contact: the same crossings, found later.
+    struct DeferredOnsetDrift {
+        std::int64_t grain;
+        std::size_t piece;  // the free flight the onset ended (index into pieces_ while recording)
+        double onset_time_s, t1_s;
+        Vec3 x1;  // where the grain was at t1_s, the start of its first reported drift in contact
+    };
+    void onset_drift(std::int64_t grain, double t1, const Vec3& x1);
+    void resolve_deferred_onsets();
+    // The watched planes' first crossings under drag, kept by finish().
+    struct KeptCrossing {
+        double time_s;  // NaN: no crossing
+        Vec3 position, velocity;
+    };
+    struct KeptPoint {
+        float x, y;  // NaN: no crossing
+    };
+    void keep_first_crossings();
+    void keep_first_crossings_of(std::size_t grain);
+    // A watched plane's first crossing of one grain as for_each_first_crossing finds it: the first
+    // free flight that crosses, or an earlier drift crossing (drifts: the grain's, in time order).
+    bool first_crossing_with_state(std::size_t grain, std::size_t plane, const std::size_t* drifts,
+                                   std::size_t drift_count, KeptCrossing& out) const;
+    bool kept_in_full(std::size_t plane) const { return full_index_[plane] != no_index; }
+    static constexpr std::size_t no_index = static_cast<std::size_t>(-1);
+
     motion::FlightLaw law_;
     std::shared_ptr<const motion::DragFlightLaw> drag_;
     std::vector<double> planes_;  // sorted
@@ -149,10 +188,25 @@ private:
     std::vector<DriftCrossing> drift_crossings_;
     std::vector<std::uint32_t> next_plane_;    // per grain: the first plane below it at its last drift (a hint)
     std::vector<std::size_t> drift_by_grain_;  // after finish(): drift_crossings_ indices by grain, then time
+    std::vector<std::size_t> drift_begin_;  // after finish(): grain g's are drift_by_grain_[drift_begin_[g], [g + 1])
+    std::vector<DeferredOnsetDrift> deferred_onsets_;
+    std::vector<std::uint8_t> onset_deferred_;  // per grain: its onset drift waits for finish()
+    std::vector<std::size_t> full_index_;       // per watched plane: its row in kept_full_, or no_index
+    bool kept_ = false;                         // finish() kept the watched planes' crossings (drag only)
+    std::vector<KeptCrossing> kept_full_;       // [row * grains + grain]
+    std::vector<KeptPoint> kept_points_;        // [plane * grains + grain], planes not kept in full
 };
 
 template <typename F>
 void TrajectoryRecorder::for_each_first_crossing(double s, F&& f) const {
+    if (const auto plane = plane_index(s); kept_ && plane && kept_in_full(*plane)) {
+        const auto n = static_cast<std::size_t>(grains());
+        const KeptCrossing* row = kept_full_.data() + full_index_[*plane] * n;
+        for (std::size_t g = 0; g < n; ++g)
+            if (!std::isnan(row[g].time_s))
+                f(static_cast<std::int64_t>(g), row[g].time_s, row[g].position, row[g].velocity);
+        return;
+    }
     // This plane's drift crossings, sorted by grain (finish() sorted them by plane, grain, time).
     auto drift = drift_crossings_.end(), drift_end = drift_crossings_.end();
     if (const auto plane = plane_index(s)) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dedstream/core/parallel.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/io/run_directory.hpp"
@@ -69,6 +70,7 @@ std::int64_t run_named_cases(const std::vector<NamedCase>& cases, const std::fil
     std::vector<std::thread> pool;
     for (std::size_t w = 0; w < workers; ++w)
         pool.emplace_back([&] {
+            if (workers > 1) set_parallel_threads(1);  // the cases already share the cores
             for (std::size_t k; (k = next.fetch_add(1)) < todo.size();) {
                 try {
                     RunOptions o;

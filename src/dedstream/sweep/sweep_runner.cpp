@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/core/parallel.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/simulation.hpp"
@@ -146,7 +147,9 @@ SweepOutcome run_sweep(const std::vector<SweepPoint>& points, const std::filesys
         std::lock_guard<std::mutex> lock(error_mutex);
         return static_cast<bool>(error);
     };
+    const int n = std::min<int>(thread_count(options.threads), static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
     auto worker = [&] {
+        if (n > 1) set_parallel_threads(1);  // the points already share the cores: a run's own loops stay on its thread
         bool retrying = false;
         while (!(options.stop && options.stop->load()) && !failed()) {
             const std::optional<std::size_t> k = work.next(retrying);
@@ -170,7 +173,6 @@ SweepOutcome run_sweep(const std::vector<SweepPoint>& points, const std::filesys
             }
         }
     };
-    const int n = std::min<int>(thread_count(options.threads), static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
     std::vector<std::thread> pool;
     for (int t = 0; t < n; ++t) pool.emplace_back(worker);
     // The main thread reports progress until the workers are done.
