@@ -1,4 +1,4 @@
-// dedstream run [CASE.toml] [--set KEY=VALUE]... [--out DIR] [--json] [--quiet]
+// dedstream run [CASE.toml] [--set KEY=VALUE]... [--out DIR] [--json] [--quiet] [--threads N]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "dedstream/core/constants.hpp"
+#include "dedstream/core/parallel.hpp"
 #include "dedstream/engines/cost_estimate.hpp"
 #include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
@@ -20,6 +21,7 @@
 #include "dedstream/io/run_request.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/simulation.hpp"
+#include "number_options.hpp"
 #include "progress_bar.hpp"
 
 namespace dedstream::app {
@@ -37,6 +39,7 @@ struct RunArgs {
     bool vtk = false;
     std::vector<std::string> outputs;
     std::string inflow_file;
+    std::string threads = "0";
 };
 
 void print_plane(const char* label, const observe::PlaneReport& p, const model::Case& c) {
@@ -178,6 +181,9 @@ std::string wrote(const RunArgs& args, const RunResult& r) {
 }
 
 int run(const RunArgs& args) {
+    const auto threads =
+        integer_option("--threads", args.threads, 0, 1024, "an integer from 0 to 1024; 0 for all cores");
+    if (threads > 0) set_parallel_threads(static_cast<int>(threads));
     io::RunRequest request;
     request.case_file = args.case_file;
     request.sets = args.sets;
@@ -226,6 +232,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
                     "Also write an output into DIR (as observe.outputs): contacts, inflow, density, crossings, vtk")
         ->type_name("NAME");
     cmd->add_flag("--vtk", args->vtk, "Also write DIR/vtk/ for ParaView (--output vtk)");
+    cmd->add_option("--threads", args->threads,
+                    "Threads for the loops over grains after the run (the engine is serial), 0 to 1024 (default 0: "
+                    "OMP_NUM_THREADS, else all cores); results do not depend on it")
+        ->type_name("N");
     cmd->add_option("--inflow", args->inflow_file, "Replay the grains of an inflow.csv instead of the case's inflow")
         ->type_name("FILE");
     cmd->callback([args, out, &exit_code] {

@@ -232,5 +232,14 @@ check annular 0 'annular gap 4 to 5 mm, focus at 12.89 mm' -- "$bin" run --quiet
     --set powder.grains=100
 check psd_missing 2 'powder.psd_file' -- "$bin" run --set 'powder.psd_file="'"$tmp"'/none.csv"'
 
+# --threads for a run's loops over grains: checked before any work; results independent of it (gas drag: the walk).
+check run_threads 2 'invalid value for --threads: 2000 \(allowed: an integer from 0 to 1024' -- "$bin" run --threads 2000
+check run_threads_text 2 'invalid value for --threads: two' -- "$bin" run --threads two
+jets=(--quiet --json --set 'gas.model="jets"' --set powder.grains=300)
+"$bin" run "${jets[@]}" --threads 1 | sed 's/"wall_seconds":[^,]*,//; s/"grain_steps_per_second":[^,]*,//' >"$tmp/t1.json"
+"$bin" run "${jets[@]}" --threads 2 | sed 's/"wall_seconds":[^,]*,//; s/"grain_steps_per_second":[^,]*,//' >"$tmp/t2.json"
+if [ -s "$tmp/t1.json" ] && cmp -s "$tmp/t1.json" "$tmp/t2.json"; then passes=$((passes+1)); else
+    echo "FAIL run_threads_same: --threads 1 and 2 differ"; fails=$((fails+1)); fi
+
 echo "cli: $passes passed, $fails failed"
 [ "$fails" = 0 ]

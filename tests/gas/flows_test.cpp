@@ -166,6 +166,11 @@ TEST(Kinks, APlaneCrossingIsTheParabolasFirstRootPastTheMinimum) {
     EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1.0, 2.0, 0.0, 0.4)));   // not within
     EXPECT_TRUE(std::isinf(motion::first_plane_crossing(1.0, 0.0, 1.0, 10.0)));   // never reaches it
     EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1e-9, 1.0, 0.0, 1.0)));  // closer than min_kink_s
+    // Reached exactly at the end of `within` (the cheap reject of planes out of reach keeps it), or just not.
+    EXPECT_DOUBLE_EQ(motion::first_plane_crossing(-1.5, 1.0, 1.0, 1.0), 1.0);  // -1.5 + s + s^2 / 2 = 0 at s = 1
+    EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1.5, 1.0, 1.0, 1.0 - 1e-6)));
+    // Decelerating towards a plane it turns back from before reaching: never.
+    EXPECT_TRUE(std::isinf(motion::first_plane_crossing(-1.0, 1.0, -1.0, 10.0)));
 }
 
 TEST(Kinks, AJetsKinksAreItsExitPlaneAndTheEndOfItsCore) {
