@@ -5,6 +5,7 @@
 //
 //   build/bench/gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point densest|default]
 //                        [--only densest|default] [--gas none,jets,uniform] [--repeats R] [--work-plane]
+//                        [--report-grains K]
 //
 // Part 1: per case and gas, the fast engine's CPU time (user + sys of the
 // process over the run, median of R = 3: on a shared machine wall time
@@ -16,6 +17,11 @@
 // default case): CPU and wall time, microseconds per grain and the process's
 // peak resident memory. Engines alone unless --work-plane (then the work
 // plane, caustic and steady state are measured too, as `dedstream run` does).
+// Part 3: the default case with the jets at K grains (default 20 000; 0
+// skips it), engine alone and with the work plane, caustic and steady state,
+// the latter on one thread and on all (the recorder's walk of every path
+// after the run is the one parallel loop): wall and CPU time, and the
+// observers' share (with minus without), median of R.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -26,6 +32,7 @@
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/core/parallel.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
 
@@ -101,7 +108,7 @@ const char* name(model::GasModel g) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::int64_t grains = 10000, reference_grains = 200, long_grains = 1000000;
+    std::int64_t grains = 10000, reference_grains = 200, long_grains = 1000000, report_grains = 20000;
     std::string only, gas_list = "none,jets,uniform", long_point = "default";
     int repeats = 3;
     for (int i = 1; i < argc; ++i) {
@@ -122,11 +129,13 @@ int main(int argc, char** argv) {
             long_grains = std::atoll(argv[++i]);
         else if (a == "--work-plane")
             with_work_plane = true;
+        else if (a == "--report-grains" && i + 1 < argc)
+            report_grains = std::atoll(argv[++i]);
         else {
             std::fprintf(stderr,
                          "usage: gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point "
                          "densest|default] [--only densest|default] [--gas none,jets,uniform] [--repeats R] "
-                         "[--work-plane]\n");
+                         "[--work-plane] [--report-grains K]\n");
             return 2;
         }
     }
@@ -176,6 +185,28 @@ int main(int argc, char** argv) {
             t.cpu_s, t.wall_s, 1e6 * t.cpu_s / static_cast<double>(long_grains),
             static_cast<double>(r.stats.events) / static_cast<double>(long_grains), r.standoffs[0].fraction,
             r.standoffs[1].fraction, peak_rss_mib());
+    }
+
+    if (report_grains > 0) {
+        const model::Case c = make_case(all_points[1], model::GasModel::jets, report_grains, model::EngineKind::fast);
+        const int all = parallel_threads();
+        std::printf("\nPart 3: %s with the jets, %lld grains: the work plane, caustic and steady state (%s)\n",
+                    all_points[1].label, static_cast<long long>(report_grains),
+                    parallel_build() ? "OpenMP" : "a build without OpenMP: one thread");
+        std::printf("%-36s %9s %9s %12s %12s\n", "run", "wall s", "cpu s", "report wall", "report cpu");
+        with_work_plane = false;
+        const Timed engine = median_run(c, repeats);
+        std::printf("%-36s %9.3f %9.3f\n", "engine alone", engine.wall_s, engine.cpu_s);
+        with_work_plane = true;
+        for (const int threads : {1, all}) {
+            set_parallel_threads(threads);
+            const Timed t = median_run(c, repeats);
+            const std::string label = "with the work plane, " + std::to_string(threads) + " thread(s)";
+            std::printf("%-36s %9.3f %9.3f %12.3f %12.3f\n", label.c_str(), t.wall_s, t.cpu_s, t.wall_s - engine.wall_s,
+                        t.cpu_s - engine.cpu_s);
+            if (all == 1) break;
+        }
+        set_parallel_threads(all);
     }
     return 0;
 }
