@@ -167,18 +167,18 @@ TEST(CostEstimate, ContactWorkIsEstimatedWithinAFactorOfTwo) {
 }
 
 // With gas drag: against runs measured on the project's machine (2 cores). `dedstream run` of 10^6
-// grains at the default case with the jets took 252 s of wall time (283 s of CPU: the recorder's walk
-// of the paths runs on both cores) and 1318 MiB at its peak (the kept crossings); the reference
+// grains at the default case with the jets took 153 s of wall time (196 s of CPU: the recorder's walk
+// of the paths runs on the second core) and 1653 MiB at its peak (the kept crossings); the reference
 // engine with the jets at the densest point (2 L/min), 1270 s for 10^4 grains (bench/gas_cost, scaled
 // from 100). Without the drag terms both estimates are 11-12x short.
 TEST(CostEstimate, WithGasDragTheEstimateIsNearTheMeasuredRuns) {
     model::Case c = with_grains(1000000);
     c.gas.model = model::GasModel::jets;
     const CostEstimate fast = estimate_cost(c, demand_of_case(c), false);
-    EXPECT_GT(fast.seconds, 0.5 * 252.0);
-    EXPECT_LT(fast.seconds, 2.0 * 252.0);
-    EXPECT_GT(fast.bytes, 0.5 * 1318 * 1048576.0);
-    EXPECT_LT(fast.bytes, 2.0 * 1318 * 1048576.0);
+    EXPECT_GT(fast.seconds, 0.5 * 153.0);
+    EXPECT_LT(fast.seconds, 2.0 * 153.0);
+    EXPECT_GT(fast.bytes, 0.5 * 1653 * 1048576.0);
+    EXPECT_LT(fast.bytes, 2.0 * 1653 * 1048576.0);
     model::Case r = with_grains(10000);
     r.gas.model = model::GasModel::jets;
     r.process.carrier_gas_m3_s = 2.0 * units::litre_per_min;

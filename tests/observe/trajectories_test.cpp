@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "dedstream/core/parallel.hpp"
@@ -433,4 +435,103 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
     // The free flight after the contact, sideways at 1 m/s: 0.5 mm down at ~0.5 ms.
     EXPECT_GT(points[2][0].x, 1e-4);
     EXPECT_GT(rec.first_crossing(0, 5.5e-3)->time_s, 2e-6);
+}
+
+// The first flights walked on a second thread while the engine runs give the
+// numbers finish() alone gives, to the bit: two recorders of one run.
+TEST(Trajectories, UnderDragTheBackgroundWalkGivesTheSameCrossings) {
+    const model::Case c = jets_with_contacts(400);
+    const std::vector<double> planes = watched_planes(c);
+    TrajectoryRecorder background(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+                                  c.domain.standoffs_m);
+    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+                                 c.domain.standoffs_m);
+    background.walk_in_background(true);
+    at_finish.walk_in_background(false);
+    RunOptions o;
+    o.work_plane = false;
+    o.observers = {&background, &at_finish};
+    const RunResult r = run_case(c, o);
+    ASSERT_GT(r.contacts, 50);
+    // Every grain has left: the second thread can walk every first flight (given the time to).
+    for (int k = 0; k < 2000 && background.walked_in_background() < c.powder.grains; ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    EXPECT_EQ(background.walked_in_background(), c.powder.grains);
+    EXPECT_EQ(at_finish.walked_in_background(), 0);
+    background.finish();
+    at_finish.finish();
+    std::vector<TrajectoryRecorder::PlanePoints> a, b;
+    background.first_crossing_points(planes, a);
+    at_finish.first_crossing_points(planes, b);
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t points = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].size(), b[k].size()) << planes[k];
+        for (std::size_t i = 0; i < a[k].size(); ++i) {
+            ASSERT_EQ(a[k][i].grain, b[k][i].grain);
+            EXPECT_EQ(a[k][i].x, b[k][i].x);
+            EXPECT_EQ(a[k][i].y, b[k][i].y);
+        }
+        points += a[k].size();
+    }
+    EXPECT_GT(points, 20000u);
+    for (const double s : c.domain.standoffs_m) {
+        std::vector<double> ta, tb;
+        background.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
+            ta.insert(ta.end(), {static_cast<double>(g), t, x.x, x.y, x.z, v.x, v.y, v.z});
+        });
+        at_finish.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
+            tb.insert(tb.end(), {static_cast<double>(g), t, x.x, x.y, x.z, v.x, v.y, v.z});
+        });
+        EXPECT_EQ(ta, tb) << s;
+        EXPECT_GT(ta.size(), 8u * 300u);
+    }
+}
+
+// The second thread also finds where a first flight ended at a contact's
+// onset (the start of the onset's partial drift): the crossing on that drift
+// is the one finish() alone finds, to the bit.
+TEST(Trajectories, UnderDragTheBackgroundWalkFindsTheOnsetAsFinishDoes) {
+    toml::table t;
+    io::apply_override(t, "gas.model=\"uniform\"");
+    io::apply_override(t, "gas.velocity_m_s=[0.3, 0.0, 6.0]");
+    const model::Case c = io::build_case(t);
+    const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3};
+    auto feed = [&](TrajectoryRecorder& rec, bool wait) {
+        rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0}, 15e-6);
+        rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0});
+        ContactRecord contact;
+        contact.grain_i = 0;
+        contact.grain_j = 1;
+        contact.onset_time_s = 0.5e-6;
+        rec.on_contact_began(contact);
+        for (int k = 0; wait && k < 2000 && rec.walked_in_background() < 1; ++k)  // the first flight has ended
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        rec.on_contact_motion(0, 1e-6, {1e-7, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
+        rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
+        rec.on_grain_left(0, 3e-3, {}, {});
+        rec.finish();
+    };
+    TrajectoryRecorder background(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
+    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
+    background.walk_in_background(true);
+    at_finish.walk_in_background(false);
+    feed(background, true);
+    feed(at_finish, false);
+    EXPECT_EQ(background.walked_in_background(), 1);
+    const auto a = background.first_crossing(0, 4.99955e-3), b = at_finish.first_crossing(0, 4.99955e-3);
+    ASSERT_TRUE(a && b);
+    EXPECT_GT(a->time_s, 0.5e-6);  // on the partial drift from the onset
+    EXPECT_LT(a->time_s, 1e-6);
+    EXPECT_EQ(a->time_s, b->time_s);
+    EXPECT_EQ(a->position.x, b->position.x);
+    EXPECT_EQ(a->velocity.x, b->velocity.x);
+    std::vector<TrajectoryRecorder::PlanePoints> pa, pb;
+    background.first_crossing_points(planes, pa);
+    at_finish.first_crossing_points(planes, pb);
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+        ASSERT_EQ(pa[k].size(), 1u);
+        ASSERT_EQ(pb[k].size(), 1u);
+        EXPECT_EQ(pa[k][0].x, pb[k][0].x) << planes[k];
+    }
 }

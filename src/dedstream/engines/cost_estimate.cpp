@@ -38,11 +38,13 @@ constexpr double queued_event_bytes_per_grain_in_flight = 320.0;  // ~10 predict
 // `dedstream run` (one core, default case with the jets): the fast engine
 // integrates every free path (112 us of CPU a grain for 10^6 grains), and the
 // recorder walks them once more for the work plane's and the caustic's
-// crossings (on all cores): the whole run of 10^6 grains took 252 s of wall
-// time (283 s of CPU; 349 s before that walk was one), rounded. The reference engine evaluates
+// crossings (the first flights on a second thread while the engine runs, the
+// rest on all cores after it): the whole run of 10^6 grains took 153-216 s
+// of wall time on 2 cores (196-245 s of CPU; 349 s before that walk was
+// one), between the two here. The reference engine evaluates
 // the gas at every grain-step: 20x its no-gas cost a grain-step with the
 // jets (5.8x with a uniform gas), taken for every flow.
-constexpr double seconds_per_grain_under_drag = 2.5e-4;
+constexpr double seconds_per_grain_under_drag = 1.8e-4;
 constexpr double reference_grain_step_factor_under_drag = 20.0;
 // A free path under drag holds up to 8 pieces of ~330 bytes (FastRun::path_pieces,
 // motion::DragPath); every grain of the supply has a DragPath (~150 bytes).

@@ -1,6 +1,7 @@
 #include "dedstream/observe/trajectories.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -35,6 +36,7 @@ TrajectoryRecorder::TrajectoryRecorder(const motion::FlightLaw& law, std::int64_
     for (std::size_t k = 0; k < planes_.size(); ++k)
         if (std::find(full_planes_m.begin(), full_planes_m.end(), planes_[k]) != full_planes_m.end())
             full_index_[k] = rows++;
+    background_ = drag_ != nullptr && parallel_threads() > 1;
     // Room for two free flights a grain (one without contacts, a few with):
     // the list then grows once or never, where doubling from empty copied it
     // ~20 times and page-faulted each new copy in (reserved pages cost nothing
@@ -48,20 +50,62 @@ void TrajectoryRecorder::on_grain_inserted(std::int64_t grain, double time_s, co
     radius_m_[static_cast<std::size_t>(grain)] = radius_m;
 }
 
+TrajectoryRecorder::~TrajectoryRecorder() { stop_background_walk(); }
+
 void TrajectoryRecorder::on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) {
     const auto g = static_cast<std::size_t>(grain);
     close_free_flight(grain, time_s);
+    if (background_ && last_[g] < 0) {  // its first free flight
+        if (!walker_.joinable()) start_background_walk();
+        first_flight_[g] = {time_s, never, position, velocity, false};
+        first_open_[g] = 1;
+    }
     onset_pending_[g] = 0;
     last_[g] = static_cast<std::int32_t>(pieces_.size());
     pieces_.push_back({time_s, never, position, velocity, grain, std::numeric_limits<double>::quiet_NaN()});
     open_[g] = 1;
 }
 
-void TrajectoryRecorder::close_free_flight(std::int64_t grain, double t) {
+void TrajectoryRecorder::close_free_flight(std::int64_t grain, double t, bool by_onset) {
     const auto g = static_cast<std::size_t>(grain);
     if (!open_[g]) return;
     pieces_[static_cast<std::size_t>(last_[g])].t1 = t;
     open_[g] = 0;
+    if (background_ && first_open_[g]) {  // hand the ended first flight to the second thread
+        first_open_[g] = 0;
+        first_flight_[g].t1 = t;
+        first_flight_[g].ended_by_onset = by_onset;
+        first_state_[g].store(ended, std::memory_order_release);
+    }
+}
+
+void TrajectoryRecorder::start_background_walk() {
+    const std::size_t grains = last_.size();
+    first_flight_.resize(grains);
+    first_state_ = std::make_unique<std::atomic<std::uint8_t>[]>(grains);
+    for (std::size_t g = 0; g < grains; ++g) first_state_[g].store(flying, std::memory_order_relaxed);
+    first_open_.assign(grains, 0);
+    first_next_.assign(grains, 0);
+    first_end_.assign(grains, Vec3{});
+    allocate_kept();
+    walker_ = std::thread([this, grains] {
+        try {
+            for (std::size_t g = 0; g < grains; ++g) {
+                while (first_state_[g].load(std::memory_order_acquire) == flying) {
+                    if (stop_walker_.load()) return;
+                    std::this_thread::sleep_for(std::chrono::microseconds(200));
+                }
+                walk_first_flight(g);
+            }
+        } catch (...) {
+            // Left to finish(), which walks the grains not walked here (and meets the error itself).
+        }
+    });
+}
+
+void TrajectoryRecorder::stop_background_walk() {
+    stop_walker_.store(true);
+    if (walker_.joinable()) walker_.join();
 }
 
 void TrajectoryRecorder::on_contact_began(const ContactRecord& c) {
@@ -75,7 +119,7 @@ void TrajectoryRecorder::on_contact_began(const ContactRecord& c) {
             if (!drag_) onset_position_[g] = free_position(p, c.onset_time_s - p.t0);
             onset_time_[g] = c.onset_time_s;
             onset_pending_[g] = 1;
-            close_free_flight(grain, c.onset_time_s);
+            close_free_flight(grain, c.onset_time_s, true);
         }
         onsets_[g].push_back(c.onset_time_s);
     }
@@ -109,7 +153,11 @@ void TrajectoryRecorder::resolve_deferred_onsets() {
     parallel_for(static_cast<std::int64_t>(onset.size()), [&](std::int64_t k) {
         const DeferredOnsetDrift& d = deferred_onsets_[static_cast<std::size_t>(k)];
         const Piece& p = pieces_[d.piece];
-        onset[static_cast<std::size_t>(k)] = free_position(p, d.onset_time_s - p.t0);
+        const auto g = static_cast<std::size_t>(d.grain);
+        const bool first_walked = first_state_ && first_state_[g].load(std::memory_order_acquire) == walked &&
+                                  first_flight_[g].ended_by_onset && first_flight_[g].t0 == p.t0 &&
+                                  first_flight_[g].t1 == d.onset_time_s;
+        onset[static_cast<std::size_t>(k)] = first_walked ? first_end_[g] : free_position(p, d.onset_time_s - p.t0);
     });
     for (std::size_t k = 0; k < onset.size(); ++k) {
         const DeferredOnsetDrift& d = deferred_onsets_[k];
@@ -147,6 +195,7 @@ void TrajectoryRecorder::check_drift(std::int64_t grain, double t0, const Vec3& 
 }
 
 void TrajectoryRecorder::finish() {
+    stop_background_walk();     // what it has not walked is walked below
     resolve_deferred_onsets();  // while pieces_ is in recording order
     // Each grain's pieces together, in time order (they were appended in
     // time order, so a stable sort by grain keeps it).
@@ -187,6 +236,16 @@ void TrajectoryRecorder::finish() {
 // walks at 10^6 grains, twice the engine's time): one walk of each grain's
 // path finds them all, on all cores.
 void TrajectoryRecorder::keep_first_crossings() {
+    allocate_kept();
+    parallel_for(static_cast<std::int64_t>(last_.size()),
+                 [&](std::int64_t g) { keep_first_crossings_of(static_cast<std::size_t>(g)); });
+    kept_ = true;
+}
+
+// The kept tables, every row empty (NaN): before the run when the second
+// thread fills them as it goes, else in finish().
+void TrajectoryRecorder::allocate_kept() {
+    if (!kept_points_.empty() || planes_.empty()) return;
     const std::size_t grains = last_.size();
     std::size_t rows = 0;
     for (std::size_t k = 0; k < planes_.size(); ++k) rows += kept_in_full(k) ? 1 : 0;
@@ -194,9 +253,61 @@ void TrajectoryRecorder::keep_first_crossings() {
     kept_full_.assign(rows * grains, KeptCrossing{nan, {}, {}});
     const float fnan = std::numeric_limits<float>::quiet_NaN();
     kept_points_.assign(planes_.size() * grains, KeptPoint{fnan, fnan});
-    parallel_for(static_cast<std::int64_t>(grains),
-                 [&](std::int64_t g) { keep_first_crossings_of(static_cast<std::size_t>(g)); });
-    kept_ = true;
+}
+
+void TrajectoryRecorder::clear_kept_rows(std::size_t gr) {
+    const std::size_t grains = last_.size();
+    for (std::size_t k = 0; k < planes_.size(); ++k) {
+        if (kept_in_full(k)) kept_full_[full_index_[k] * grains + gr].time_s = std::numeric_limits<double>::quiet_NaN();
+        kept_points_[k * grains + gr] = {std::numeric_limits<float>::quiet_NaN(),
+                                         std::numeric_limits<float>::quiet_NaN()};
+    }
+}
+
+// The first flight's part of keep_first_crossings_of, and its end position
+// as free_position finds it (advance: the first piece reaching the end), in
+// one integration: both walk the same pieces from the same anchor.
+void TrajectoryRecorder::walk_first_flight(std::size_t gr) {
+    const FirstFlight& f = first_flight_[gr];
+    if (planes_.empty() || planes_.front() <= f.x0.z) return;  // a plane at or above the start: finish() does it
+    const std::size_t grains = last_.size();
+    const double r = radius_m_[gr];
+    const double max_tau = f.t1 - f.t0;
+    const double tau_end = f.t1 - f.t0, until = f.t0 + tau_end;  // as free_position(p, t1 - t0) and advance
+    bool end_found = !f.ended_by_onset;
+    if (f.ended_by_onset && drag_->closed_form()) {
+        first_end_[gr] = drag_->stokes_uniform(f.x0, f.v0, r, tau_end).position;
+        end_found = true;
+    }
+    std::size_t next = 0;
+    bool planes_open = true;
+    motion::DragPiece q = drag_->first_piece(f.t0, f.x0, f.v0, r);
+    for (;;) {
+        for (; planes_open && next < planes_.size(); ++next) {
+            const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
+            if (!(tau < never)) break;
+            const double at = q.t0 + tau;
+            if (at - f.t0 > max_tau) {  // beyond the flight's end
+                planes_open = false;
+                break;
+            }
+            const Vec3 x = drag_->position(q, at);
+            if (kept_in_full(next))
+                kept_full_[full_index_[next] * grains + gr] = {f.t0 + (at - f.t0), x, drag_->velocity(q, at)};
+            else
+                kept_points_[next * grains + gr] = {static_cast<float>(x.x), static_cast<float>(x.y)};
+        }
+        if (!(next < planes_.size() && q.t1() - f.t0 < max_tau)) planes_open = false;
+        if (!end_found && !(q.t1() < until)) {
+            first_end_[gr] = drag_->position(q, until);
+            end_found = true;
+        }
+        if (!planes_open && end_found) break;
+        q = drag_->next_piece(q);
+    }
+    first_next_[gr] = static_cast<std::uint32_t>(next);
+    first_state_[gr].store(walked, std::memory_order_release);
+    walked_in_background_.fetch_add(1, std::memory_order_relaxed);
 }
 
 double TrajectoryRecorder::first_free_crossing(std::size_t gr, double s, motion::FlightState& state) const {
@@ -256,7 +367,21 @@ void TrajectoryRecorder::keep_first_crossings_of(std::size_t gr) {
             if (next < planes_.size() && dc.plane == next) record(next++, dc.time_s, dc.position, dc.velocity);
         }
     };
-    for (std::size_t k = begin_[gr]; k < begin_[gr + 1] && next < planes_.size(); ++k) {
+    std::size_t first = begin_[gr];
+    // The second thread walked the first flight: its rows are in place, unless
+    // a drift crossing came first (none can, but then the walk is redone whole).
+    if (first_state_ && first_state_[gr].load(std::memory_order_acquire) == walked) {
+        const bool same_flight = first < begin_[gr + 1] && pieces_[first].t0 == first_flight_[gr].t0 &&
+                                 pieces_[first].t1 == first_flight_[gr].t1;
+        const bool drift_before = drift_count > 0 && drift_crossings_[drifts[0]].time_s <= first_flight_[gr].t0;
+        if (next == 0 && same_flight && !drift_before) {
+            next = first_next_[gr];
+            ++first;
+        } else {
+            clear_kept_rows(gr);
+        }
+    }
+    for (std::size_t k = first; k < begin_[gr + 1] && next < planes_.size(); ++k) {
         const Piece& p = pieces_[k];
         drifts_until(p.t0);
         const double max_tau = p.t1 - p.t0;

@@ -12,13 +12,15 @@
 // of the free flights afterwards. Memory: one 64-byte piece per free flight
 // (1 + 1 per contact per grain), a few bytes per contact.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
+#include <thread>
 #include <vector>
 
-#include <memory>
 #include "dedstream/core/vec3.hpp"
 
 #include "dedstream/motion/drag_flight.hpp"
@@ -49,6 +51,16 @@ public:
     TrajectoryRecorder(const motion::FlightLaw& law, std::int64_t grains, std::vector<double> planes_m,
                        std::shared_ptr<const motion::DragFlightLaw> drag = nullptr,
                        std::vector<double> full_planes_m = {});
+    ~TrajectoryRecorder() override;
+    TrajectoryRecorder(const TrajectoryRecorder&) = delete;
+    TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
+    // Under drag, with more than one thread (core/parallel.hpp) a second
+    // thread walks each grain's first free flight as soon as it ends, while
+    // the engine runs; finish() walks only what is left. Off: all in
+    // finish(). The same numbers either way (tests).
+    void walk_in_background(bool on) { background_ = on && drag_ != nullptr; }
+    // Grains whose first flight the second thread walked (tests, benchmarks).
+    std::int64_t walked_in_background() const { return walked_in_background_.load(); }
     // Whether a search of a plane's crossings integrates the paths again
     // (gas drag, until finish() has kept the watched planes' crossings; a
     // plane not watched always is).
@@ -116,7 +128,7 @@ private:
         Vec3 position, velocity;
         std::int64_t contacts_before;
     };
-    void close_free_flight(std::int64_t grain, double t);
+    void close_free_flight(std::int64_t grain, double t, bool by_onset = false);
     // The time of grain's first downward crossing of z = s on its free flights (infinite if none), and the state there.
     double first_free_crossing(std::size_t grain, double s, motion::FlightState& state) const;
     // One grain's first downward crossing of z = s on its free flights (time
@@ -165,6 +177,21 @@ private:
     };
     void keep_first_crossings();
     void keep_first_crossings_of(std::size_t grain);
+    // The second thread: each grain's first free flight in the order of
+    // grains, once the engine has ended it (first_state_ 1), walked through
+    // the watched planes (as keep_first_crossings_of does the first flight)
+    // and to its end if a contact's onset ended it (as free_position).
+    struct FirstFlight {
+        double t0, t1;
+        Vec3 x0, v0;
+        bool ended_by_onset;
+    };
+    enum FirstFlightState : std::uint8_t { flying = 0, ended = 1, walked = 2 };
+    void allocate_kept();
+    void start_background_walk();
+    void stop_background_walk();
+    void walk_first_flight(std::size_t grain);
+    void clear_kept_rows(std::size_t grain);
     // A watched plane's first crossing of one grain as for_each_first_crossing finds it: the first
     // free flight that crosses, or an earlier drift crossing (drifts: the grain's, in time order).
     bool first_crossing_with_state(std::size_t grain, std::size_t plane, const std::size_t* drifts,
@@ -195,6 +222,15 @@ private:
     bool kept_ = false;                         // finish() kept the watched planes' crossings (drag only)
     std::vector<KeptCrossing> kept_full_;       // [row * grains + grain]
     std::vector<KeptPoint> kept_points_;        // [plane * grains + grain], planes not kept in full
+    bool background_ = false;
+    std::vector<FirstFlight> first_flight_;                     // per grain (background walk only)
+    std::unique_ptr<std::atomic<std::uint8_t>[]> first_state_;  // per grain: FirstFlightState
+    std::vector<std::uint8_t> first_open_;                      // per grain: its open free flight is its first
+    std::vector<std::uint32_t> first_next_;                     // per walked grain: planes its first flight crossed
+    std::vector<Vec3> first_end_;                               // per walked grain ended by an onset: where
+    std::thread walker_;
+    std::atomic<bool> stop_walker_{false};
+    std::atomic<std::int64_t> walked_in_background_{0};
 };
 
 template <typename F>
