@@ -47,6 +47,27 @@ void expect_same_points(const TrajectoryRecorder::PlanePoints& all, const std::v
     }
 }
 
+// Grain 0 from z = 4.999 mm at 1 m/s down; a contact with grain 1 begins at
+// 0.5 us; the stepper's drifts: (1 us, z = 4.9996 mm), then across z = 5 mm
+// sideways to (2 us, 5.0006 mm); then free again, sideways at 1 m/s, until `left_s`.
+void begin_a_contact(TrajectoryRecorder& rec, const Vec3& v = {0, 0, 1.0}) {
+    rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, v, 15e-6);
+    rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, v);
+    ContactRecord c;
+    c.grain_i = 0;
+    c.grain_j = 1;
+    c.onset_time_s = 0.5e-6;
+    rec.on_contact_began(c);
+}
+
+void fly_through_a_contact(TrajectoryRecorder& rec, double left_s) {
+    begin_a_contact(rec);
+    rec.on_contact_motion(0, 1e-6, {0, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
+    rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
+    rec.on_grain_left(0, left_s, {}, {});
+    rec.finish();
+}
+
 }  // namespace
 
 // A contact-free stream: every grain's crossing of each stand-off is the
@@ -85,19 +106,8 @@ TEST(Trajectories, CrossingsOfAContactFreeStreamAreTheParabolasIntersections) {
 // straight drifts: from the onset point to the first overlapping step, then step by step.
 TEST(Trajectories, ACrossingInsideAContactIsOnTheDriftLine) {
     TrajectoryRecorder rec(gravity, 2, {5e-3});
-    rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0}, 15e-6);
-    rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0});
     // The contact begins 0.5 us later, 0.5e-6 m further down (and a little gravity).
-    ContactRecord c;
-    c.grain_i = 0;
-    c.grain_j = 1;
-    c.onset_time_s = 0.5e-6;
-    rec.on_contact_began(c);
-    // The stepper's drifts: (t = 1 us, z = 4.9996 mm) then across the plane sideways.
-    rec.on_contact_motion(0, 1e-6, {0, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
-    rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
-    rec.on_grain_left(0, 1e-3, {}, {});
-    rec.finish();
+    fly_through_a_contact(rec, 1e-3);
     const auto x = rec.first_crossing(0, 5e-3);
     ASSERT_TRUE(x);
     const double u = (5e-3 - 4.9996e-3) / (5.0006e-3 - 4.9996e-3);
@@ -114,9 +124,7 @@ TEST(Trajectories, ACrossingInsideAContactIsOnTheDriftLine) {
     EXPECT_EQ(visited, 1);
     // A plane crossed on the partial drift (onset to the first step) is found there.
     TrajectoryRecorder rec2(gravity, 2, {4.99955e-3});
-    rec2.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0}, 15e-6);
-    rec2.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0});
-    rec2.on_contact_began(c);
+    begin_a_contact(rec2);
     rec2.on_contact_motion(0, 1e-6, {0, 0, 4.9999e-3}, 2e-6, {0, 0, 5.0e-3});
     rec2.finish();
     const auto y = rec2.first_crossing(0, 4.99955e-3);  // the onset is at z = 4.9995 mm
@@ -396,17 +404,7 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
     const model::Case c = io::build_case(t);
     const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3, 6.5e-3};
     TrajectoryRecorder rec(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
-    rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0}, 15e-6);
-    rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0, 0, 1.0});
-    ContactRecord contact;
-    contact.grain_i = 0;
-    contact.grain_j = 1;
-    contact.onset_time_s = 0.5e-6;
-    rec.on_contact_began(contact);
-    rec.on_contact_motion(0, 1e-6, {0, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
-    rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
-    rec.on_grain_left(0, 3e-3, {}, {});
-    rec.finish();
+    fly_through_a_contact(rec, 3e-3);
     ASSERT_FALSE(rec.paths_integrated());
     // The partial drift from the onset (z = 4.9995 mm) to the first step.
     std::vector<TrajectoryRecorder::PlanePoints> points;
@@ -498,13 +496,7 @@ TEST(Trajectories, UnderDragTheBackgroundWalkFindsTheOnsetAsFinishDoes) {
     const model::Case c = io::build_case(t);
     const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3};
     auto feed = [&](TrajectoryRecorder& rec, bool wait) {
-        rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0}, 15e-6);
-        rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0});
-        ContactRecord contact;
-        contact.grain_i = 0;
-        contact.grain_j = 1;
-        contact.onset_time_s = 0.5e-6;
-        rec.on_contact_began(contact);
+        begin_a_contact(rec, {0.2, 0, 1.0});
         for (int k = 0; wait && k < 2000 && rec.walked_in_background() < 1; ++k)  // the first flight has ended
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         rec.on_contact_motion(0, 1e-6, {1e-7, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
