@@ -356,6 +356,8 @@ void DragPath::grow(const DragFlightLaw& law, double t_from, const DomainBox& bo
             pieces_[k].near.include(pieces_[j].ahead);
     for (std::size_t k = pieces_.size() - 1; k-- > 0;) pieces_[k].ahead.include(pieces_[k + 1].ahead);
     hint_ = 0;
+    horizon_ = exit_time_ < std::numeric_limits<double>::infinity() ? std::numeric_limits<double>::infinity()
+                                                                    : pieces_.back().piece.t1();
     const DragPiece& first = pieces_.front().piece;
     tube_ = {t_from, law.position(first, t_from), law.velocity(first, t_from), pieces_.front().ahead.centre(),
              norm(pieces_.front().ahead.half_extent())};
@@ -380,11 +382,6 @@ std::size_t DragPath::index_at(double t) const {
         if (starts_[k] <= t && (k + 1 == n || t < starts_[k + 1])) return hint_ = k;
     const auto after = std::upper_bound(starts_.begin(), starts_.end(), t);
     return hint_ = after == starts_.begin() ? 0 : static_cast<std::size_t>(after - starts_.begin()) - 1;
-}
-
-double DragPath::horizon_s() const {
-    if (exit_time_ < std::numeric_limits<double>::infinity()) return std::numeric_limits<double>::infinity();
-    return pieces_.back().piece.t1();
 }
 
 }  // namespace dedstream::motion

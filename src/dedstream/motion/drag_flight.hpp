@@ -171,7 +171,7 @@ public:
     // if not within the held pieces), and the end of the held pieces:
     // infinity when the path leaves the box within them.
     double exit_time_s() const { return exit_time_; }
-    double horizon_s() const;
+    double horizon_s() const { return horizon_; }
     // Counts plans and extensions: what an event predicted on the held pieces carries.
     std::uint32_t generation() const { return generation_; }
 
@@ -183,6 +183,8 @@ public:
 private:
     void grow(const DragFlightLaw& law, double t_from, const DomainBox& box, std::size_t max_pieces);
     Tube tube_;
+    // Beside the tube, which the pair tests read with it: not the last held piece's memory.
+    double horizon_ = std::numeric_limits<double>::infinity();
     std::vector<Held> pieces_;
     // The pieces' start times, apart: index_at searches 8 bytes a piece, not a Held's ~300.
     std::vector<double> starts_;
