@@ -9,9 +9,8 @@ DriftingGrid::DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_
     : edge_(edge_m),
       inv_edge_{1.0 / edge_m.x, 1.0 / edge_m.y, 1.0 / edge_m.z},
       drift_(drift_m_s),
-      next_(max_grains, -1),
+      chain_(max_grains),
       prev_(max_grains, -1),
-      key_(max_grains, 0),
       cell_of_grain_(max_grains) {
     const std::size_t buckets = std::bit_ceil(std::clamp<std::size_t>(bucket_hint, 1024, std::size_t{1} << 24));
     shift_ = 64 - std::countr_zero(buckets);
@@ -20,22 +19,23 @@ DriftingGrid::DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_
 
 void DriftingGrid::link(std::int64_t g) {
     const auto i = static_cast<std::size_t>(g);
-    key_[i] = pack(cell_of_grain_[i]);
-    const std::size_t b = bucket(key_[i]);
+    chain_[i].key = pack(cell_of_grain_[i]);
+    const std::size_t b = bucket(chain_[i].key);
     prev_[i] = -1;
-    next_[i] = head_[b];
+    chain_[i].next = head_[b];
     if (head_[b] >= 0) prev_[static_cast<std::size_t>(head_[b])] = g;
     head_[b] = g;
 }
 
 void DriftingGrid::unlink(std::int64_t g) {
     const auto i = static_cast<std::size_t>(g);
+    const std::int64_t next = chain_[i].next;
     if (prev_[i] >= 0)
-        next_[static_cast<std::size_t>(prev_[i])] = next_[i];
+        chain_[static_cast<std::size_t>(prev_[i])].next = next;
     else
-        head_[bucket(key_[i])] = next_[i];
-    if (next_[i] >= 0) prev_[static_cast<std::size_t>(next_[i])] = prev_[i];
-    next_[i] = prev_[i] = -1;
+        head_[bucket(chain_[i].key)] = next;
+    if (next >= 0) prev_[static_cast<std::size_t>(next)] = prev_[i];
+    chain_[i].next = prev_[i] = -1;
 }
 
 void DriftingGrid::insert(std::int64_t g, const Cell& c) {

@@ -58,8 +58,8 @@ public:
     template <typename Visit>
     void for_each_in(const Cell& c, Visit&& visit) const {
         const std::uint64_t key = pack(c);
-        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = next_[static_cast<std::size_t>(g)])
-            if (key_[static_cast<std::size_t>(g)] == key) visit(g);
+        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = chain_[static_cast<std::size_t>(g)].next)
+            if (chain_[static_cast<std::size_t>(g)].key == key) visit(g);
     }
     // The 27 cells around c.
     template <typename Visit>
@@ -129,8 +129,15 @@ private:
     Vec3 drift_;
     int shift_;
     std::vector<std::int64_t> head_;
-    std::vector<std::int64_t> next_, prev_;
-    std::vector<std::uint64_t> key_;
+    // A grain's cell key and the next grain of its bucket side by side: a
+    // bucket's walk (for_each_in, most of a neighbour search's time) reads
+    // one cache line a grain, not two.
+    struct Chain {
+        std::uint64_t key = 0;
+        std::int64_t next = -1;
+    };
+    std::vector<Chain> chain_;
+    std::vector<std::int64_t> prev_;
     std::vector<Cell> cell_of_grain_;
 };
 
