@@ -199,7 +199,12 @@ TEST(SubstrateWall, AGrainHeldAgainstTheWallRestsThereAndLands) {
     ASSERT_EQ(log.impacts.size(), 1u);
     EXPECT_EQ(log.impacts[0].outcome, observe::WallOutcome::landed);
     const contact::WallProperties p = contact::wall_properties(inconel(), config.substrate, radius, mass);
+    // The damped spring's head-on duration pi / (omega sqrt(1 - beta^2)), written out (not the library's).
+    const double omega = std::sqrt(p.normal_stiffness / mass);
+    const double beta = p.normal_damping / (2.0 * std::sqrt(mass * p.normal_stiffness));
+    const double duration = M_PI / (omega * std::sqrt(1.0 - beta * beta));
+    EXPECT_NEAR(contact::wall_contact_duration_s(p, mass), duration, 1e-12 * duration);
     const double held = log.impacts[0].end_time_s - log.impacts[0].onset_time_s;
-    EXPECT_GT(held, 10 * contact::wall_contact_duration_s(p, mass));
-    EXPECT_LT(held, 10 * contact::wall_contact_duration_s(p, mass) + 2 * config.timestep_s);
+    EXPECT_GT(held, 10 * duration);
+    EXPECT_LT(held, 10 * duration + 2 * config.timestep_s);
 }

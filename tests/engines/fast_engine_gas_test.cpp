@@ -211,49 +211,59 @@ TEST(FastEngineGas, NoContactIsMissedInAField) {
     run_checking_no_contact_is_missed(c);
 }
 
-// Contact-free grains (contact.enabled = false: the same inflow, no
-// contacts) follow the same drag path in both engines: the fast engine's
-// pieces against the reference engine's leapfrog steps with the drag kick.
-// Exit state and each grain's crossing of both stand-off planes agree to
-// 1e-7 m and 1e-5 m/s: the leapfrog's error with the drag kicked from the
-// half-step velocity (first order in dt = 3e-9 s: ~1e-9 m and 1e-6 m/s
-// over a 3 ms flight, 3e-8 m at most), against the pieces' 1e-9 m.
+// Grains that fly freely (contacts off) follow the same drag path in both
+// engines: the fast engine's pieces against the reference engine's leapfrog
+// steps with the drag kick, for each gas model and drag law. What is
+// compared is each engine's own state where it removes a grain, at its first
+// step outside the box, with the box ending at the 13 mm stand-off and at the
+// case's 20 mm: agreement to 1e-7 m and 1e-5 m/s, the leapfrog's error with
+// the drag kicked from the half-step velocity (first order in dt = 3e-9 s:
+// ~1e-9 m and 1e-6 m/s over a 3 ms flight, 3e-8 m at most), against the
+// pieces' 1e-9 m. (The work plane's crossings are not compared here: the
+// recorder finds them by walking the same drag law from the same inflow
+// state in both engines, so they agree by construction.)
 TEST(FastEngineGas, ContactFreeGrainsFollowTheReferenceEnginesPath) {
-    for (model::GasModel gas : {model::GasModel::jets, model::GasModel::uniform}) {
-        model::Case c = gas_case(gas, 60, model::EngineKind::reference);
-        c.contact.enabled = false;
-        FlightLog ref_log, fast_log;
-        RunOptions o;
-        o.keep_crossings = true;
-        o.observers = {&ref_log};
-        const RunResult ref = run_case(c, o);
-        c.run.engine = model::EngineKind::fast;
-        o.observers = {&fast_log};
-        const RunResult fast = run_case(c, o);
-        ASSERT_EQ(ref_log.left.size(), 60u);
-        ASSERT_EQ(fast_log.left.size(), 60u);
-        for (const auto& [g, x] : ref_log.left_at) {
-            EXPECT_LT(norm(fast_log.left_at.at(g) - x), 1e-7) << g;
-            EXPECT_LT(norm(fast_log.left_velocity.at(g) - ref_log.left_velocity.at(g)), 1e-5) << g;
-        }
-        ASSERT_EQ(ref.stream.crossings.size(), fast.stream.crossings.size());
-        for (std::size_t plane = 0; plane < ref.stream.crossings.size(); ++plane) {
-            const auto& a = ref.stream.crossings[plane];
-            const auto& b = fast.stream.crossings[plane];
-            ASSERT_EQ(a.size(), b.size());
-            ASSERT_GT(a.size(), 50u);
-            for (std::size_t k = 0; k < a.size(); ++k) {
-                ASSERT_EQ(a[k].grain, b[k].grain);
-                EXPECT_LT(norm(a[k].position - b[k].position), 1e-7) << a[k].grain;
-                EXPECT_LT(norm(a[k].velocity - b[k].velocity), 1e-5) << a[k].grain;
-                EXPECT_NEAR(a[k].time_s, b[k].time_s, 1e-10) << a[k].grain;
+    struct Gas {
+        model::GasModel model;
+        model::DragLaw law;
+    };
+    for (const Gas gas : {Gas{model::GasModel::jets, model::DragLaw::schiller_naumann},
+                          Gas{model::GasModel::uniform, model::DragLaw::putnam},
+                          Gas{model::GasModel::field, model::DragLaw::schiller_naumann}}) {
+        for (const double depth_mm : {13.0, 20.0}) {
+            model::Case c = gas_case(gas.model, 60, model::EngineKind::reference);
+            if (gas.model == model::GasModel::field) c.gas.field_file = write_swirl_field();
+            c.gas.drag = gas.law;
+            c.contact.enabled = false;
+            c.domain.depth_m = depth_mm * units::mm;
+            c.domain.standoffs_m = {0.5 * depth_mm * units::mm, depth_mm * units::mm};
+            const std::string what =
+                std::string(model::to_string(gas.model)) + ", box to " + std::to_string(depth_mm) + " mm";
+            FlightLog ref_log, fast_log;
+            RunOptions o;
+            o.observers = {&ref_log};
+            run_case(c, o);
+            c.run.engine = model::EngineKind::fast;
+            o.observers = {&fast_log};
+            run_case(c, o);
+            ASSERT_EQ(ref_log.left.size(), 60u) << what;
+            ASSERT_EQ(fast_log.left.size(), 60u) << what;
+            int at_the_bottom = 0;
+            for (const auto& [g, x] : ref_log.left_at) {
+                EXPECT_LT(norm(fast_log.left_at.at(g) - x), 1e-7) << what << ", grain " << g;
+                EXPECT_LT(norm(fast_log.left_velocity.at(g) - ref_log.left_velocity.at(g)), 1e-5)
+                    << what << ", grain " << g;
+                at_the_bottom += x.z > c.domain.depth_m;
             }
+            EXPECT_GT(at_the_bottom, 50) << what << ": most grains leave through the plane compared";
+            // The drag did act: the paths are not the ballistic ones.
+            model::Case still = c;
+            still.gas.model = model::GasModel::none;
+            FlightLog ballistic;
+            o.observers = {&ballistic};
+            run_case(still, o);
+            EXPECT_GT(norm(ballistic.left_velocity.at(0) - fast_log.left_velocity.at(0)), 1e-2) << what;
         }
-        // The drag did act: the paths are not the ballistic ones.
-        model::Case still = c;
-        still.gas.model = model::GasModel::none;
-        const RunResult ballistic = run_case(still, o);
-        EXPECT_GT(norm(ballistic.stream.crossings[1][0].velocity - fast.stream.crossings[1][0].velocity), 1e-2);
     }
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
@@ -85,7 +86,11 @@ TEST(Substrate, AbsorbLandsEveryGrainWhereItTouches) {
 
 // A melt pool of 1 mm catches the grains that touch within 0.5 mm of the axis
 // (5 of them); the others rebound straight up (e = 0.2 from 3.04 m/s), and
-// land at their 2nd impact (max_impacts = 2) or leave through the top.
+// land at their 2nd impact (max_impacts = 2) or leave through the top. At
+// the paper's step (f = 1: ~6 steps a contact) and this much damping the
+// rebound speed depends on where the onset falls between two steps: 0.11 to
+// 0.20 of the impact speed here (the wall law's restitution at fine steps is
+// tested in wall_contact_test.cpp), never more than e (to 1 %).
 TEST(Substrate, TheMeltPoolCatchesTheGrainsInsideItAndTheOthersRebound) {
     std::vector<ImpactLog> logs(2);
     std::size_t k = 0;
@@ -98,6 +103,7 @@ TEST(Substrate, TheMeltPoolCatchesTheGrainsInsideItAndTheOthersRebound) {
         ASSERT_TRUE(r.substrate);
         EXPECT_EQ(r.substrate->caught_grains, 5);
         EXPECT_EQ(r.substrate->rebounded_grains, 5);
+        EXPECT_GT(r.substrate->landed_grains, 0);
         EXPECT_EQ(r.substrate->impacts, 10 + r.substrate->landed_grains);  // landed: at the 2nd impact
         EXPECT_NEAR(r.substrate->caught_mass_fraction, 0.5, 1e-12);
         EXPECT_NEAR(r.substrate->rebounded_mass_fraction, 0.5, 1e-12);
@@ -107,6 +113,11 @@ TEST(Substrate, TheMeltPoolCatchesTheGrainsInsideItAndTheOthersRebound) {
                 EXPECT_EQ(w.outcome == observe::WallOutcome::caught,
                           std::abs(positions_mm[static_cast<std::size_t>(w.grain)]) < 0.5)
                     << w.grain;
+            }
+            if (w.outcome == observe::WallOutcome::rebounded) {  // straight back up, at most e times the speed
+                EXPECT_LT(w.velocity_after.z, -0.05 * w.velocity_before.z) << w.grain;
+                EXPECT_LE(-w.velocity_after.z, 0.2 * w.velocity_before.z * 1.01) << w.grain;
+                EXPECT_NEAR(w.velocity_after.x, 0.0, 1e-9) << w.grain;
             }
         }
         ++k;
@@ -181,16 +192,69 @@ TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsOnASparseStream) {
               40);
 }
 
+// The same in the carrier gas's jets: under drag the fast engine predicts a
+// free grain's touch of the wall on its held path pieces and predicts it
+// again at each renewal; the reference engine steps into it. On an absorbing
+// wall (each grain's flight ends at its first touch, which keeps the
+// reference engine's run short) every grain that touched no other grain
+// lands in both engines, at the same place and time to the paths'
+// difference (the leapfrog's first-order drag kick: ~3e-8 m, so onsets a
+// few steps apart).
+TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsInTheJets) {
+    std::vector<std::vector<observe::WallImpact>> impacts;
+    std::vector<std::int64_t> collided, left;
+    for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
+        model::Case c = substrate_case(engine, 60);
+        c.gas.model = model::GasModel::jets;
+        c.process.deposition_rate_kg_s = 1.0 * units::gram_per_min;
+        c.substrate.behaviour = model::SubstrateBehaviour::absorb;
+        ImpactLog log;
+        RunOptions o;
+        o.observers.push_back(&log);
+        const RunResult r = run_case(c, o);
+        left.push_back(log.left);
+        for (const auto& rec : r.contact_log) {
+            collided.push_back(rec.grain_i);
+            collided.push_back(rec.grain_j);
+        }
+        std::sort(log.impacts.begin(), log.impacts.end(), same_impact_order);
+        impacts.push_back(log.impacts);
+    }
+    EXPECT_EQ(left[0], 60);
+    EXPECT_EQ(left[1], 60);
+    auto alone = [&](const std::vector<observe::WallImpact>& all) {
+        std::vector<observe::WallImpact> out;
+        for (const auto& w : all)
+            if (std::find(collided.begin(), collided.end(), w.grain) == collided.end()) out.push_back(w);
+        return out;
+    };
+    const auto a = alone(impacts[0]), b = alone(impacts[1]);
+    ASSERT_GE(a.size(), 50u);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].grain, b[i].grain) << i;
+        EXPECT_EQ(a[i].impact, 1) << i;
+        EXPECT_EQ(b[i].impact, 1) << i;
+        EXPECT_EQ(a[i].outcome, observe::WallOutcome::landed) << i;
+        EXPECT_EQ(b[i].outcome, observe::WallOutcome::landed) << i;
+        EXPECT_NEAR(a[i].onset_time_s, b[i].onset_time_s, 5e-8) << a[i].grain;
+        EXPECT_LT(norm(a[i].point - b[i].point), 2e-7) << a[i].grain;
+        EXPECT_LT(norm(a[i].velocity_before - b[i].velocity_before), 1e-4) << a[i].grain;
+    }
+}
+
 // A dense stream that rebounds at 13 mm: the collided fractions and the
 // substrate's measures of both engines agree within SPEC §9's tolerance.
 TEST(Substrate, FastEngineAgreesWithTheReferenceEngineOnAReboundingSubstrate) {
     std::vector<RunResult> runs;
+    std::vector<ImpactLog> logs(2);
     for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
         model::Case c = substrate_case(engine, 600);
         c.substrate.restitution = 0.6;
         c.substrate.melt_pool_diameter_m = 1.0 * units::mm;
         RunOptions o;
         o.keep_contacts = false;
+        o.observers.push_back(&logs[runs.size()]);
         runs.push_back(run_case(c, o));
     }
     const RunResult &ref = runs[0], &fast = runs[1];
@@ -209,6 +273,26 @@ TEST(Substrate, FastEngineAgreesWithTheReferenceEngineOnAReboundingSubstrate) {
     EXPECT_GT(ref.substrate->rebounded_grains, 100);
     EXPECT_GT(ref.substrate->rebounded_contacts, 5);
     EXPECT_GT(fast.substrate->rebounded_contacts, 5);
-    // Every grain is accounted for: caught or landed, or left the box.
-    EXPECT_LE(ref.substrate->caught_grains + ref.substrate->landed_grains, 600);
+    // Every grain is accounted for, once: it leaves the run once (out of
+    // the box, or caught or landed on the wall), and the report's caught and
+    // landed grains are those whose last impact caught or landed them.
+    for (std::size_t k = 0; k < 2; ++k) {
+        const char* engine = k == 0 ? "reference" : "fast";
+        const observe::SubstrateReport& sub = *runs[k].substrate;
+        EXPECT_EQ(sub.grains_inserted, 600) << engine;
+        EXPECT_EQ(logs[k].left, 600) << engine;
+        std::map<std::int64_t, int> ends;  // grain -> impacts that ended it
+        std::int64_t caught = 0, landed = 0;
+        for (const auto& w : logs[k].impacts) {
+            if (w.outcome == observe::WallOutcome::rebounded) continue;
+            ++ends[w.grain];
+            ++(w.outcome == observe::WallOutcome::caught ? caught : landed);
+        }
+        EXPECT_EQ(caught, sub.caught_grains) << engine;
+        EXPECT_EQ(landed, sub.landed_grains) << engine;
+        for (const auto& [grain, n] : ends)
+            EXPECT_EQ(n, 1) << engine << ": grain " << grain << " ended " << n << " times";
+        EXPECT_GT(sub.caught_grains, 0) << engine;
+        EXPECT_LT(sub.caught_grains + sub.landed_grains, 600) << engine << ": some rebound out of the box";
+    }
 }

@@ -53,14 +53,117 @@ TEST(RoundJet, CentrelineAndProfileFollowTheirFormulas) {
     EXPECT_EQ(norm(j.velocity({1.001 * rho_cut, 0, 15e-3})), 0.0);
 }
 
+// An inclined jet off the axis: the velocity at a point is along the jet's
+// axis, with the centreline speed at its distance along the axis and the
+// Gaussian profile of its distance from the axis, both worked out here.
+TEST(RoundJet, AnInclinedJetProjectsOntoItsOwnAxis) {
+    const Vec3 origin{1.2e-3, -0.4e-3, 0.0};
+    const Vec3 axis = normalized(Vec3{-0.35, 0.1, 1.0});
+    const gas::RoundJet j{origin, axis, 8.0, 1.5e-3, 5.0, 0.094};
+    for (const Vec3& p : {Vec3{0.5e-3, 0.1e-3, 4e-3}, Vec3{-3e-3, 0.4e-3, 13e-3}, Vec3{-6e-3, 2e-3, 20e-3}}) {
+        const Vec3 r = p - origin;
+        const double x = r.x * axis.x + r.y * axis.y + r.z * axis.z;
+        const Vec3 off{r.x - axis.x * x, r.y - axis.y * x, r.z - axis.z * x};
+        const double rho2 = off.x * off.x + off.y * off.y + off.z * off.z;
+        const double core = 5.0 * 1.5e-3, half = 0.75e-3 + 0.094 * x;
+        const double speed = (x <= core ? 8.0 : 8.0 * core / x) * std::exp(-std::log(2.0) * rho2 / (half * half));
+        const Vec3 u = j.velocity(p);
+        EXPECT_NEAR(u.x, speed * axis.x, 1e-12 * 8.0) << p.z;
+        EXPECT_NEAR(u.y, speed * axis.y, 1e-12 * 8.0) << p.z;
+        EXPECT_NEAR(u.z, speed * axis.z, 1e-12 * 8.0) << p.z;
+        EXPECT_GT(speed, 1e-6) << "a point the jet reaches";
+    }
+}
+
+// The flow of several jets is their vectors' sum; its speed bound their exit speeds' sum.
+TEST(JetsFlow, AddsItsJetsVelocities) {
+    const gas::RoundJet a{Vec3{1e-3, 0, 0}, normalized(Vec3{-0.3, 0, 1}), 9.0, 1.5e-3, 5.0, 0.094};
+    const gas::RoundJet b{Vec3{-1e-3, 0, 0}, normalized(Vec3{0.3, 0, 1}), 6.0, 1.5e-3, 5.0, 0.094};
+    const gas::JetsFlow flow({a, b});
+    for (const Vec3& p : {Vec3{0, 0, 3e-3}, Vec3{0.2e-3, 0.1e-3, 10e-3}, Vec3{-1e-3, 0, 16e-3}}) {
+        const Vec3 want = a.velocity(p) + b.velocity(p);
+        EXPECT_EQ(flow.velocity(p).x, want.x);
+        EXPECT_EQ(flow.velocity(p).y, want.y);
+        EXPECT_EQ(flow.velocity(p).z, want.z);
+        EXPECT_GT(norm(a.velocity(p)), 0.1);  // both jets reach these points
+        EXPECT_GT(norm(b.velocity(p)), 0.1);
+    }
+    EXPECT_DOUBLE_EQ(flow.max_speed_m_s(), 15.0);
+}
+
+// One jet per outlet, from its centre along its axis at the carrier gas's
+// exit speed and the outlet's diameter; the shield gas one more on the head
+// axis, at its flow over its nozzle's area.
 TEST(JetsFlow, OneJetPerOutletAtTheCarrierGasSpeed) {
     model::Case c = model::default_case();
     const auto jets = gas::jets_of(c);
+    const auto outlets = inflow::outlet_frames(c.nozzle);
     ASSERT_EQ(jets.size(), 4u);
+    ASSERT_EQ(outlets.size(), 4u);
     const double vg = inflow::carrier_gas_speed_m_s(c.nozzle, c.process);
-    for (const auto& j : jets) EXPECT_DOUBLE_EQ(j.exit_speed_m_s, vg);
+    for (std::size_t k = 0; k < jets.size(); ++k) {
+        EXPECT_DOUBLE_EQ(jets[k].exit_speed_m_s, vg);
+        EXPECT_DOUBLE_EQ(jets[k].diameter_m, c.nozzle.outlet_diameter_m);
+        EXPECT_LT(norm(jets[k].origin - outlets[k].centre), 1e-15) << k;
+        EXPECT_LT(norm(jets[k].axis - outlets[k].axis), 1e-15) << k;
+        EXPECT_NEAR(jets[k].axis.z, std::cos(c.nozzle.inclination_rad), 1e-12) << k;  // inclined towards the focus
+    }
     c.gas.shield_m3_s = 5.0 / 60000.0;
-    EXPECT_EQ(gas::jets_of(c).size(), 5u);
+    c.gas.shield_diameter_m = 6e-3;
+    const auto with_shield = gas::jets_of(c);
+    ASSERT_EQ(with_shield.size(), 5u);
+    const gas::RoundJet& shield = with_shield.back();
+    EXPECT_NEAR(shield.exit_speed_m_s, (5.0 / 60000.0) / (M_PI * 0.25 * 36e-6), 1e-12);  // 2.947 m/s
+    EXPECT_DOUBLE_EQ(shield.diameter_m, 6e-3);
+    EXPECT_LT(norm(shield.origin), 1e-15);
+    EXPECT_LT(norm(shield.axis - Vec3{0, 0, 1}), 1e-15);
+}
+
+// A field that is not linear: trilinear interpolation gives each node's own
+// value, a cell's centre the mean of its 8 corners, and is continuous across
+// the node planes of each axis and at the grid's last node.
+TEST(GridFlow, InterpolatesNodesCentresAndFacesOfACurvedField) {
+    gas::GridData grid;
+    grid.origin = {-2e-3, -1e-3, 0.5e-3};
+    grid.spacing = {0.5e-3, 0.25e-3, 1e-3};
+    grid.count = {5, 7, 4};
+    const auto node_value = [](std::size_t i, std::size_t j, std::size_t k) {  // a fixed, curved pattern
+        const double a = static_cast<double>(i), b = static_cast<double>(j), c = static_cast<double>(k);
+        return Vec3{std::sin(1.3 * a + 0.7 * b) + c * c, std::cos(a * b) - 0.5 * c, 3.0 + a * b * c / 10.0};
+    };
+    for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t j = 0; j < 7; ++j)
+            for (std::size_t i = 0; i < 5; ++i) grid.u.push_back(node_value(i, j, k));
+    const gas::GridFlow f(grid, true);
+    const auto node = [&](std::size_t i, std::size_t j, std::size_t k) {
+        return Vec3{grid.origin[0] + grid.spacing[0] * static_cast<double>(i),
+                    grid.origin[1] + grid.spacing[1] * static_cast<double>(j),
+                    grid.origin[2] + grid.spacing[2] * static_cast<double>(k)};
+    };
+    for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t j = 0; j < 7; ++j)
+            for (std::size_t i = 0; i < 5; ++i)
+                EXPECT_LT(norm(f.velocity(node(i, j, k)) - node_value(i, j, k)), 1e-12) << i << " " << j << " " << k;
+    // The centre of cell (1, 2, 1): the mean of its corners.
+    Vec3 mean{};
+    for (std::size_t dk = 0; dk < 2; ++dk)
+        for (std::size_t dj = 0; dj < 2; ++dj)
+            for (std::size_t di = 0; di < 2; ++di) mean += node_value(1 + di, 2 + dj, 1 + dk) * 0.125;
+    const Vec3 centre = (node(1, 2, 1) + node(2, 3, 2)) * 0.5;
+    EXPECT_LT(norm(f.velocity(centre) - mean), 1e-12);
+    // Across a node plane of each axis, inside the grid: no jump.
+    const Vec3 inside = node(2, 3, 1) + Vec3{0.31 * 0.5e-3, 0.27 * 0.25e-3, 0.43e-3};
+    for (int axis = 0; axis < 3; ++axis) {
+        Vec3 a = inside, b = inside;
+        const double plane = axis == 0 ? node(2, 0, 0).x : (axis == 1 ? node(0, 3, 0).y : node(0, 0, 2).z);
+        (axis == 0 ? a.x : (axis == 1 ? a.y : a.z)) = plane - 1e-12;
+        (axis == 0 ? b.x : (axis == 1 ? b.y : b.z)) = plane + 1e-12;
+        EXPECT_LT(norm(f.velocity(a) - f.velocity(b)), 1e-7) << "axis " << axis;
+        EXPECT_GT(norm(f.velocity(a) - f.velocity(inside)), 1e-3) << "the field varies there";
+    }
+    // The last node, where the last cell is clamped.
+    EXPECT_LT(norm(f.velocity(node(4, 6, 3)) - node_value(4, 6, 3)), 1e-12);
+    EXPECT_THROW(f.velocity(node(4, 6, 3) + Vec3{0, 0, 1e-6}), InputError);
 }
 
 TEST(GridFlow, ExactForALinearFieldAfterTheTransform) {
@@ -72,10 +175,7 @@ TEST(GridFlow, ExactForALinearFieldAfterTheTransform) {
     for (Vec3 p : {Vec3{0.3e-3, -2.7e-3, 4.1e-3}, Vec3{5.5e-3, 8.1e-3, 19e-3}, Vec3{-8.2e-3, 0.01e-3, 0.2e-3}}) {
         // The field's own coordinates (metres) of p, and its linear velocity, rotated into dedstream's axes.
         const double fx = -(p.y - 0.0), fy = p.x - 1e-3, fz = p.z - 0.5e-3;
-        const double ux = 1 + 100 * fx - 30 * fz, uy = -2 + 50 * fy, uz = 7 + 10 * fx + 20 * fy + 40 * fz;
-        const Vec3 want{uy, -ux, uz};
-        // The file's numbers are mm: its velocities follow u(x_mm); rebuild that.
-        (void)want;
+        // The file's numbers are mm: its velocities follow u(x_mm), rotated into dedstream's axes.
         const Vec3 u = f.velocity(p);
         const double fxm = fx * 1e3, fym = fy * 1e3, fzm = fz * 1e3;
         const Vec3 exact{-2 + 50 * fym, -(1 + 100 * fxm - 30 * fzm), 7 + 10 * fxm + 20 * fym + 40 * fzm};

@@ -10,7 +10,9 @@
 // summary without touching this test), every field of every contact record,
 // every inflow grain, density samples, `collide` results and the numbers of
 // every point of the paper's campaigns. Numbers enter as exact hexadecimal
-// floats, so a one-ulp change is a failure.
+// floats, so a one-ulp change is a failure. The gas and work-piece cases
+// (recorded with results revision 4) digest the work plane, caustic, steady
+// state and substrate sections of the summary too, every number in them.
 #include <gtest/gtest.h>
 
 #include <cinttypes>
@@ -216,6 +218,51 @@ void record_streams(Entries& out) {
     record_run(out, "replayed_fast", c, o);
 }
 
+// Every number of a summary section (object or array), in order.
+void add_section(Digest& d, const nlohmann::ordered_json& j) {
+    if (j.is_object()) {
+        for (const auto& [name, x] : j.items()) d.text(name).text(":"), add_section(d, x);
+    } else if (j.is_array()) {
+        for (const auto& x : j) add_section(d, x);
+    } else {
+        add_json(d, j);
+    }
+}
+
+// Drag in both engines, every gas model and drag law, the work piece: the
+// paths under drag are integrated, so a change of the integrator, the jets
+// or the field's interpolation by one ulp shows here (and the work plane is
+// found by the recorder's walks, on the threads the test runs with).
+void record_gas(Entries& out) {
+    const std::string field = std::string(DEDSTREAM_SOURCE_DIR) + "/validation/openfoam/data/gas_field_0p5mm.csv.gz";
+    const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+        {"gas_jets_fast", {"powder.grains=600", "gas.model=\"jets\""}},
+        {"gas_jets_densest_fast", {"powder.grains=500", "gas.model=\"jets\"", "process.carrier_gas_l_min=2"}},
+        {"gas_uniform_putnam_fast",
+         {"powder.grains=400", "gas.model=\"uniform\"", "gas.drag=\"putnam\"", "gas.velocity_m_s=[0.0, 0.0, 6.0]"}},
+        {"gas_jets_rebounding_wall_fast",
+         {"powder.grains=400", "gas.model=\"jets\"", "substrate.standoff_mm=13.0", "substrate.behaviour=\"rebound\""}},
+        {"gas_jets_absorbing_wall_fast",
+         {"powder.grains=300", "gas.model=\"jets\"", "substrate.standoff_mm=13.0", "substrate.behaviour=\"absorb\""}},
+        {"gas_field_putnam_free",
+         {"powder.grains=300", "gas.model=\"field\"", "gas.field_file=\"" + field + "\"", "gas.drag=\"putnam\"",
+          "gas.species=\"argon\"", "contact.enabled=false"}},
+        {"gas_jets_reference_near",
+         {"powder.grains=150", "gas.model=\"jets\"", "domain.depth_mm=3", "domain.standoffs_mm=[1, 3]",
+          "process.dispersion=20", "run.engine=reference"}},
+    };
+    for (const auto& [name, sets] : cases) {
+        const RunResult r = run_case(make_case(sets));
+        const nlohmann::ordered_json j = io::summary_json(r);
+        Digest d;
+        for (const char* section : {"work_plane", "caustic", "steady_state", "substrate"})
+            if (j.contains(section)) d.text(section).text("="), add_section(d, j.at(section));
+        out[name + ".summary"] = summary_digest(r) + " " + headline(r);
+        out[name + ".plane"] = d.hex();
+        out[name + ".contacts"] = contacts_digest(r.contact_log) + " records=" + std::to_string(r.contact_log.size());
+    }
+}
+
 void record_density(Entries& out) {
     const model::Case c = make_case({"powder.grains=500", "process.dispersion=strong"});
     observe::DensitySampler sampler(2e-5, 0.4e-3, motion::FlightLaw::of(c));
@@ -283,6 +330,7 @@ void record_campaigns(Entries& out) {
 Entries compute_all() {
     Entries e;
     record_streams(e);
+    record_gas(e);
     record_density(e);
     record_impacts(e);
     record_campaigns(e);

@@ -92,20 +92,58 @@ TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
     std::cout << "largest difference from scipy: " << worst_x << " m, " << worst_v << " m/s\n";
 }
 
-// In still gas a grain settles at v_t with g tau = v_t (C_D Re / 24)(v_t).
+// C_D Re / 24 of each law, written out here (not the library's): Schiller-
+// Naumann 1 + 0.15 Re^0.687 up to Re = 1000, 0.44 Re / 24 above; Putnam
+// (OpenFOAM's sphereDrag) 1 + Re^(2/3) / 6 up to 1000, 0.424 Re / 24 above;
+// Stokes 1.
+static double correction_by_hand(model::DragLaw law, double re) {
+    switch (law) {
+        case model::DragLaw::schiller_naumann:
+            return re <= 1000.0 ? 1.0 + 0.15 * std::pow(re, 0.687) : 0.44 * re / 24.0;
+        case model::DragLaw::putnam: return re <= 1000.0 ? 1.0 + std::pow(re, 2.0 / 3.0) / 6.0 : 0.424 * re / 24.0;
+        case model::DragLaw::stokes: return 1.0;
+    }
+    return 0.0;
+}
+
+// Every branch of each law, both sides of Re = 1000, against the values
+// written out above and (at Re = 0, 1, 1000) against numbers worked by hand.
+TEST(DragLaws, CorrectionsAreTheLawsFormulas) {
+    for (model::DragLaw law : {model::DragLaw::schiller_naumann, model::DragLaw::putnam, model::DragLaw::stokes})
+        for (double re : {0.0, 1e-3, 1.0, 8.5, 100.0, 999.0, 1000.0, 1000.5, 2000.0, 1e5})
+            EXPECT_NEAR(motion::drag_correction(law, re), correction_by_hand(law, re),
+                        1e-14 * correction_by_hand(law, re))
+                << model::to_string(law) << " at Re = " << re;
+    EXPECT_DOUBLE_EQ(motion::drag_correction(model::DragLaw::schiller_naumann, 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(motion::drag_correction(model::DragLaw::schiller_naumann, 1.0), 1.15);
+    EXPECT_NEAR(motion::drag_correction(model::DragLaw::schiller_naumann, 1000.0), 18.26201, 1e-5);
+    EXPECT_NEAR(motion::drag_correction(model::DragLaw::schiller_naumann, 2000.0), 0.44 * 2000.0 / 24.0, 1e-12);
+    EXPECT_DOUBLE_EQ(motion::drag_correction(model::DragLaw::putnam, 1.0), 1.0 + 1.0 / 6.0);
+    EXPECT_NEAR(motion::drag_correction(model::DragLaw::putnam, 1000.0), 1.0 + 100.0 / 6.0, 1e-12);
+    EXPECT_NEAR(motion::drag_correction(model::DragLaw::putnam, 2000.0), 0.424 * 2000.0 / 24.0, 1e-12);
+    EXPECT_DOUBLE_EQ(motion::drag_correction(model::DragLaw::stokes, 500.0), 1.0);
+}
+
+// In still gas a grain settles at v_t with g tau = v_t (C_D Re / 24)(v_t),
+// tau = rho_p d^2 / (18 mu) and Re = rho_g v_t d / mu, all written out here
+// (Stokes: v_t = g tau). The library's integration must reach it.
 TEST(DragFlight, SettlesAtTheTerminalVelocity) {
-    for (model::DragLaw law : {model::DragLaw::schiller_naumann, model::DragLaw::putnam}) {
+    const double gas_density = 1.633, viscosity = 22.6e-6, d = 2.0 * radius;
+    const double tau = grain_density * d * d / (18.0 * viscosity);
+    for (model::DragLaw law : {model::DragLaw::schiller_naumann, model::DragLaw::putnam, model::DragLaw::stokes}) {
         const DragFlightLaw f = law_for(law, std::make_shared<gas::UniformFlow>(Vec3{}));
-        const double T = f.drag().relaxation_time_s(radius);
-        double lo = 0.0, hi = 9.81 * T;
+        double lo = 0.0, hi = 9.81 * tau;  // v_t <= g tau: the corrections are >= 1
         for (int i = 0; i < 200; ++i) {
             const double mid = 0.5 * (lo + hi);
-            const double re = 1.633 * mid * 2 * radius / 22.6e-6;
-            (mid * motion::drag_correction(law, re) < 9.81 * T ? lo : hi) = mid;
+            (mid * correction_by_hand(law, gas_density * mid * d / viscosity) < 9.81 * tau ? lo : hi) = mid;
         }
-        const motion::FlightState s = f.advance(0.0, Vec3{}, Vec3{}, radius, 40.0 * T);
-        EXPECT_NEAR(s.velocity.z, lo, 1e-9 * lo);
+        if (law == model::DragLaw::stokes) {
+            EXPECT_NEAR(lo, 9.81 * tau, 1e-12 * lo);
+        }
+        const motion::FlightState s = f.advance(0.0, Vec3{}, Vec3{}, radius, 40.0 * tau);
+        EXPECT_NEAR(s.velocity.z, lo, 1e-9 * lo) << model::to_string(law);
         EXPECT_NEAR(s.velocity.x, 0.0, 1e-12);
+        EXPECT_NEAR(s.velocity.y, 0.0, 1e-12);
     }
 }
 
@@ -135,7 +173,8 @@ TEST(DragFlight, LeavesACellOnItsWall) {
     const double wall = (e.axis == 0 ? lo.x : (e.axis == 1 ? lo.y : lo.z)) + (e.side > 0 ? 2e-6 : 0.0);
     EXPECT_NEAR(coord, wall, 1e-15);
     const Vec3 before = f.position(p, p.t0 + 0.99 * e.tau);
-    EXPECT_TRUE(before.x > lo.x && before.x < lo.x + 2e-6 && before.z > lo.z && before.z < lo.z + 2e-6);
+    EXPECT_TRUE(before.x > lo.x && before.x < lo.x + 2e-6 && before.y > lo.y && before.y < lo.y + 2e-6 &&
+                before.z > lo.z && before.z < lo.z + 2e-6);
 }
 
 // A step ends just past a kink of the flow (the end of a jet's core), so that

@@ -102,6 +102,50 @@ TEST(Trajectories, CrossingsOfAContactFreeStreamAreTheParabolasIntersections) {
     }
 }
 
+// Under drag too: with Stokes drag in a uniform gas u the path has a closed
+// form, x(t) = x0 + w t + tau (v0 - w)(1 - exp(-t / tau)) with w = u + g tau
+// (written out here, not the library's), and every crossing the recorder
+// reports (found on the path's quintic pieces, in both engines' runs) is its
+// root to the pieces' accuracy: 1e-9 m, 1e-12 s, 1e-7 m/s.
+TEST(Trajectories, CrossingsUnderStokesDragAreTheClosedFormsRoots) {
+    for (auto engine : {model::EngineKind::fast, model::EngineKind::reference}) {
+        model::Case c = contact_free(engine == model::EngineKind::fast ? 400 : 40, engine);
+        c.gas.model = model::GasModel::uniform;
+        c.gas.drag = model::DragLaw::stokes;
+        c.gas.velocity_m_s = {0.6, -0.3, 4.0};
+        RunOptions o;
+        o.keep_crossings = true;
+        const RunResult r = run_case(c, o);
+        std::vector<inflow::InflowGrain> grains;
+        inflow::InflowSource source(c);
+        while (auto g = source.next()) grains.push_back(*g);
+        const Vec3 u{0.6, -0.3, 4.0};
+        ASSERT_EQ(r.stream.crossings.size(), 2u);
+        for (std::size_t k = 0; k < 2; ++k) {
+            const double s = c.domain.standoffs_m[k];
+            const auto& crossings = r.stream.crossings[k];
+            ASSERT_GT(crossings.size(), grains.size() * 9 / 10);
+            for (const Crossing& x : crossings) {
+                const inflow::InflowGrain& g = grains[static_cast<std::size_t>(x.grain)];
+                const double d = 2.0 * g.radius_m;
+                const double tau = c.powder.density_kg_m3 * d * d / (18.0 * c.gas.viscosity_pa_s);
+                const Vec3 w = u + Vec3{0.0, 0.0, 9.81} * tau;  // SPEC §2: g = 9.81 m/s2 along +z
+                const auto at = [&](double t) {
+                    const double decay = 1.0 - std::exp(-t / tau);
+                    return g.position + w * t + (g.velocity - w) * (tau * decay);
+                };
+                double lo = 0.0, hi = 1e-2;  // z rises monotonically here (w.z > 0, v0.z > 0)
+                for (int i = 0; i < 200; ++i) ((at(0.5 * (lo + hi)).z < s) ? lo : hi) = 0.5 * (lo + hi);
+                const double t = 0.5 * (lo + hi);
+                const Vec3 v = w + (g.velocity - w) * std::exp(-t / tau);
+                EXPECT_NEAR(x.time_s, g.time_s + t, 1e-12) << x.grain;
+                EXPECT_LT(norm(x.position - at(t)), 1e-9) << x.grain;
+                EXPECT_LT(norm(x.velocity - v), 1e-7) << x.grain;
+            }
+        }
+    }
+}
+
 // A grain whose contact carries it across a plane crosses on the stepper's
 // straight drifts: from the onset point to the first overlapping step, then step by step.
 TEST(Trajectories, ACrossingInsideAContactIsOnTheDriftLine) {
