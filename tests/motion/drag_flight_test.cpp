@@ -92,6 +92,42 @@ TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
     std::cout << "largest difference from scipy: " << worst_x << " m, " << worst_v << " m/s\n";
 }
 
+// The first downward crossings of z = 5, 13 and 20 mm for every law and
+// flow against solve_ivp's events (tests/data/drag_crossings.csv): the
+// plane search on the path's pieces, which the work plane and the stand-offs
+// use, checked against an independent solution. Time within 1e-12 s,
+// position within 1e-10 m, velocity 1e-7 m/s (seen: 7e-14 s at most).
+TEST(DragFlight, PlaneCrossingsAgreeWithScipysEvents) {
+    std::ifstream in(std::string(DEDSTREAM_SOURCE_DIR) + "/tests/data/drag_crossings.csv");
+    ASSERT_TRUE(in) << "tests/data/drag_crossings.csv";
+    std::string line;
+    std::getline(in, line);
+    int rows = 0;
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::string law_name, flow_name, cell;
+        std::getline(ss, law_name, ',');
+        std::getline(ss, flow_name, ',');
+        double v[8];  // plane, t, x, y, z, vx, vy, vz
+        for (double& x : v) {
+            std::getline(ss, cell, ',');
+            x = std::stod(cell);
+        }
+        const model::DragLaw law = law_name == "putnam"   ? model::DragLaw::putnam
+                                   : law_name == "stokes" ? model::DragLaw::stokes
+                                                          : model::DragLaw::schiller_naumann;
+        std::shared_ptr<const motion::GasFlow> flow =
+            flow_name == "gauss" ? std::shared_ptr<const motion::GasFlow>(std::make_shared<GaussFlow>()) : uniform();
+        const auto c = law_for(law, flow).plane_down(0.0, x0, v0, radius, v[0], 1.0);
+        ASSERT_TRUE(std::isfinite(c.tau)) << line;
+        EXPECT_NEAR(c.tau, v[1], 1e-12) << line;
+        EXPECT_LE(norm(c.state.position - Vec3{v[2], v[3], v[4]}), 1e-10) << line;
+        EXPECT_LE(norm(c.state.velocity - Vec3{v[5], v[6], v[7]}), 1e-7) << line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, 18);
+}
+
 // C_D Re / 24 of each law, written out here (not the library's): Schiller-
 // Naumann 1 + 0.15 Re^0.687 up to Re = 1000, 0.44 Re / 24 above; Putnam
 // (OpenFOAM's sphereDrag) 1 + Re^(2/3) / 6 up to 1000, 0.424 Re / 24 above;
