@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -146,37 +147,44 @@ namespace {
 bool same_impact_order(const observe::WallImpact& a, const observe::WallImpact& b) {
     return a.grain != b.grain ? a.grain < b.grain : a.impact < b.impact;
 }
+
+// The case run by the reference engine and by the fast one (c.run.engine is
+// set here): the wall impacts of the grains that touched no other grain in
+// either run, in order of grain and impact, per engine. Every grain must leave.
+std::array<std::vector<observe::WallImpact>, 2> lone_grains_impacts(model::Case c) {
+    std::array<std::vector<observe::WallImpact>, 2> impacts;
+    std::vector<std::int64_t> collided;
+    std::size_t k = 0;
+    for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
+        c.run.engine = engine;
+        ImpactLog log;
+        RunOptions o;
+        o.observers.push_back(&log);
+        const RunResult r = run_case(c, o);
+        EXPECT_EQ(log.left, c.powder.grains) << model::to_string(engine);
+        for (const auto& rec : r.contact_log) {
+            collided.push_back(rec.grain_i);
+            collided.push_back(rec.grain_j);
+        }
+        std::sort(log.impacts.begin(), log.impacts.end(), same_impact_order);
+        impacts[k++] = log.impacts;
+    }
+    for (auto& list : impacts)
+        std::erase_if(list, [&](const observe::WallImpact& w) {
+            return std::find(collided.begin(), collided.end(), w.grain) != collided.end();
+        });
+    return impacts;
+}
 }  // namespace
 
 // A sparse stream: every impact of every grain that touched no other grain
 // (in either engine) is the same in both engines, to the phase amplification
 // of round-off above; grains that collided may differ (DEM is chaotic).
 TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsOnASparseStream) {
-    std::vector<std::vector<observe::WallImpact>> impacts;
-    std::vector<std::int64_t> collided;
-    for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
-        model::Case c = substrate_case(engine, 80);
-        c.process.deposition_rate_kg_s = 1.0 * units::gram_per_min;
-        c.substrate.restitution = 0.7;
-        ImpactLog log;
-        RunOptions o;
-        o.observers.push_back(&log);
-        const RunResult r = run_case(c, o);
-        EXPECT_EQ(log.left, 80);
-        for (const auto& rec : r.contact_log) {
-            collided.push_back(rec.grain_i);
-            collided.push_back(rec.grain_j);
-        }
-        std::sort(log.impacts.begin(), log.impacts.end(), same_impact_order);
-        impacts.push_back(log.impacts);
-    }
-    auto alone = [&](const std::vector<observe::WallImpact>& all) {
-        std::vector<observe::WallImpact> out;
-        for (const auto& w : all)
-            if (std::find(collided.begin(), collided.end(), w.grain) == collided.end()) out.push_back(w);
-        return out;
-    };
-    const auto a = alone(impacts[0]), b = alone(impacts[1]);
+    model::Case c = substrate_case(model::EngineKind::reference, 80);
+    c.process.deposition_rate_kg_s = 1.0 * units::gram_per_min;
+    c.substrate.restitution = 0.7;
+    const auto [a, b] = lone_grains_impacts(c);
     ASSERT_GE(a.size(), 60u);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -201,34 +209,11 @@ TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsOnASparseStream) {
 // difference (the leapfrog's first-order drag kick: ~3e-8 m, so onsets a
 // few steps apart).
 TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsInTheJets) {
-    std::vector<std::vector<observe::WallImpact>> impacts;
-    std::vector<std::int64_t> collided, left;
-    for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
-        model::Case c = substrate_case(engine, 60);
-        c.gas.model = model::GasModel::jets;
-        c.process.deposition_rate_kg_s = 1.0 * units::gram_per_min;
-        c.substrate.behaviour = model::SubstrateBehaviour::absorb;
-        ImpactLog log;
-        RunOptions o;
-        o.observers.push_back(&log);
-        const RunResult r = run_case(c, o);
-        left.push_back(log.left);
-        for (const auto& rec : r.contact_log) {
-            collided.push_back(rec.grain_i);
-            collided.push_back(rec.grain_j);
-        }
-        std::sort(log.impacts.begin(), log.impacts.end(), same_impact_order);
-        impacts.push_back(log.impacts);
-    }
-    EXPECT_EQ(left[0], 60);
-    EXPECT_EQ(left[1], 60);
-    auto alone = [&](const std::vector<observe::WallImpact>& all) {
-        std::vector<observe::WallImpact> out;
-        for (const auto& w : all)
-            if (std::find(collided.begin(), collided.end(), w.grain) == collided.end()) out.push_back(w);
-        return out;
-    };
-    const auto a = alone(impacts[0]), b = alone(impacts[1]);
+    model::Case c = substrate_case(model::EngineKind::reference, 60);
+    c.gas.model = model::GasModel::jets;
+    c.process.deposition_rate_kg_s = 1.0 * units::gram_per_min;
+    c.substrate.behaviour = model::SubstrateBehaviour::absorb;
+    const auto [a, b] = lone_grains_impacts(c);
     ASSERT_GE(a.size(), 50u);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {

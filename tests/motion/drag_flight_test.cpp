@@ -38,6 +38,36 @@ std::shared_ptr<const motion::GasFlow> uniform() { return std::make_shared<gas::
 
 const Vec3 x0{1e-3, -0.4e-3, 0.0}, v0{-1.2, 0.6, 9.4};
 
+// A row of one of tests/data's files written by drag_reference.py: the line,
+// its law and flow as a DragFlightLaw, and its numbers after the two names.
+struct ScipyRow {
+    std::string line;
+    DragFlightLaw law;
+    std::vector<double> values;
+};
+std::vector<ScipyRow> read_scipy_rows(const std::string& file) {
+    std::ifstream in(std::string(DEDSTREAM_SOURCE_DIR) + "/tests/data/" + file);
+    EXPECT_TRUE(in) << "tests/data/" << file;
+    std::vector<ScipyRow> rows;
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::string law_name, flow_name, cell;
+        std::getline(ss, law_name, ',');
+        std::getline(ss, flow_name, ',');
+        std::vector<double> values;
+        while (std::getline(ss, cell, ',')) values.push_back(std::stod(cell));
+        const model::DragLaw law = law_name == "putnam"   ? model::DragLaw::putnam
+                                   : law_name == "stokes" ? model::DragLaw::stokes
+                                                          : model::DragLaw::schiller_naumann;
+        std::shared_ptr<const motion::GasFlow> flow =
+            flow_name == "gauss" ? std::shared_ptr<const motion::GasFlow>(std::make_shared<GaussFlow>()) : uniform();
+        rows.push_back({line, law_for(law, flow), std::move(values)});
+    }
+    return rows;
+}
+
 }  // namespace
 
 TEST(DragFlight, StokesInUniformGasIsTheExponentialRelaxation) {
@@ -60,32 +90,16 @@ TEST(DragFlight, StokesInUniformGasIsTheExponentialRelaxation) {
 }
 
 TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
-    std::ifstream in(std::string(DEDSTREAM_SOURCE_DIR) + "/tests/data/drag_reference.csv");
-    ASSERT_TRUE(in) << "tests/data/drag_reference.csv";
-    std::string line;
-    std::getline(in, line);
     int rows = 0;
     double worst_x = 0.0, worst_v = 0.0;
-    while (std::getline(in, line)) {
-        std::stringstream ss(line);
-        std::string law_name, flow_name, cell;
-        std::getline(ss, law_name, ',');
-        std::getline(ss, flow_name, ',');
-        double v[7];
-        for (double& x : v) {
-            std::getline(ss, cell, ',');
-            x = std::stod(cell);
-        }
-        const model::DragLaw law = law_name == "putnam"   ? model::DragLaw::putnam
-                                   : law_name == "stokes" ? model::DragLaw::stokes
-                                                          : model::DragLaw::schiller_naumann;
-        std::shared_ptr<const motion::GasFlow> flow =
-            flow_name == "gauss" ? std::shared_ptr<const motion::GasFlow>(std::make_shared<GaussFlow>()) : uniform();
-        const motion::FlightState s = law_for(law, flow).advance(0.0, x0, v0, radius, v[0]);
+    for (const ScipyRow& row : read_scipy_rows("drag_reference.csv")) {
+        const std::vector<double>& v = row.values;  // t, x, y, z, vx, vy, vz
+        ASSERT_EQ(v.size(), 7u) << row.line;
+        const motion::FlightState s = row.law.advance(0.0, x0, v0, radius, v[0]);
         worst_x = std::max(worst_x, norm(s.position - Vec3{v[1], v[2], v[3]}));
         worst_v = std::max(worst_v, norm(s.velocity - Vec3{v[4], v[5], v[6]}));
-        EXPECT_LE(norm(s.position - Vec3{v[1], v[2], v[3]}), 1e-9) << line;
-        EXPECT_LE(norm(s.velocity - Vec3{v[4], v[5], v[6]}), 1e-7) << line;
+        EXPECT_LE(norm(s.position - Vec3{v[1], v[2], v[3]}), 1e-9) << row.line;
+        EXPECT_LE(norm(s.velocity - Vec3{v[4], v[5], v[6]}), 1e-7) << row.line;
         ++rows;
     }
     EXPECT_EQ(rows, 30);
@@ -98,31 +112,15 @@ TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
 // use, checked against an independent solution. Time within 1e-12 s,
 // position within 1e-10 m, velocity 1e-7 m/s (seen: 7e-14 s at most).
 TEST(DragFlight, PlaneCrossingsAgreeWithScipysEvents) {
-    std::ifstream in(std::string(DEDSTREAM_SOURCE_DIR) + "/tests/data/drag_crossings.csv");
-    ASSERT_TRUE(in) << "tests/data/drag_crossings.csv";
-    std::string line;
-    std::getline(in, line);
     int rows = 0;
-    while (std::getline(in, line)) {
-        std::stringstream ss(line);
-        std::string law_name, flow_name, cell;
-        std::getline(ss, law_name, ',');
-        std::getline(ss, flow_name, ',');
-        double v[8];  // plane, t, x, y, z, vx, vy, vz
-        for (double& x : v) {
-            std::getline(ss, cell, ',');
-            x = std::stod(cell);
-        }
-        const model::DragLaw law = law_name == "putnam"   ? model::DragLaw::putnam
-                                   : law_name == "stokes" ? model::DragLaw::stokes
-                                                          : model::DragLaw::schiller_naumann;
-        std::shared_ptr<const motion::GasFlow> flow =
-            flow_name == "gauss" ? std::shared_ptr<const motion::GasFlow>(std::make_shared<GaussFlow>()) : uniform();
-        const auto c = law_for(law, flow).plane_down(0.0, x0, v0, radius, v[0], 1.0);
-        ASSERT_TRUE(std::isfinite(c.tau)) << line;
-        EXPECT_NEAR(c.tau, v[1], 1e-12) << line;
-        EXPECT_LE(norm(c.state.position - Vec3{v[2], v[3], v[4]}), 1e-10) << line;
-        EXPECT_LE(norm(c.state.velocity - Vec3{v[5], v[6], v[7]}), 1e-7) << line;
+    for (const ScipyRow& row : read_scipy_rows("drag_crossings.csv")) {
+        const std::vector<double>& v = row.values;  // plane, t, x, y, z, vx, vy, vz
+        ASSERT_EQ(v.size(), 8u) << row.line;
+        const auto c = row.law.plane_down(0.0, x0, v0, radius, v[0], 1.0);
+        ASSERT_TRUE(std::isfinite(c.tau)) << row.line;
+        EXPECT_NEAR(c.tau, v[1], 1e-12) << row.line;
+        EXPECT_LE(norm(c.state.position - Vec3{v[2], v[3], v[4]}), 1e-10) << row.line;
+        EXPECT_LE(norm(c.state.velocity - Vec3{v[5], v[6], v[7]}), 1e-7) << row.line;
         ++rows;
     }
     EXPECT_EQ(rows, 18);

@@ -68,6 +68,24 @@ void fly_through_a_contact(TrajectoryRecorder& rec, double left_s) {
     rec.finish();
 }
 
+// The points of two recorders' planes, equal to the bit plane by plane; how many there are.
+std::size_t equal_plane_points(const std::vector<TrajectoryRecorder::PlanePoints>& a,
+                               const std::vector<TrajectoryRecorder::PlanePoints>& b,
+                               const std::vector<double>& planes) {
+    EXPECT_EQ(a.size(), b.size());
+    std::size_t points = 0;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+        EXPECT_EQ(a[k].size(), b[k].size()) << planes[k];
+        for (std::size_t i = 0; i < std::min(a[k].size(), b[k].size()); ++i) {
+            EXPECT_EQ(a[k][i].grain, b[k][i].grain) << planes[k];
+            EXPECT_EQ(a[k][i].x, b[k][i].x);
+            EXPECT_EQ(a[k][i].y, b[k][i].y);
+        }
+        points += a[k].size();
+    }
+    return points;
+}
+
 }  // namespace
 
 // A contact-free stream: every grain's crossing of each stand-off is the
@@ -411,18 +429,7 @@ TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSameOnOneThreadAndOnTwo) {
     std::vector<TrajectoryRecorder::PlanePoints> a, b;
     one.first_crossing_points(planes, a);
     two.first_crossing_points(planes, b);
-    ASSERT_EQ(a.size(), b.size());
-    std::size_t points = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        ASSERT_EQ(a[k].size(), b[k].size());
-        for (std::size_t i = 0; i < a[k].size(); ++i) {
-            EXPECT_EQ(a[k][i].grain, b[k][i].grain);
-            EXPECT_EQ(a[k][i].x, b[k][i].x);
-            EXPECT_EQ(a[k][i].y, b[k][i].y);
-        }
-        points += a[k].size();
-    }
-    EXPECT_GT(points, 10000u);
+    EXPECT_GT(equal_plane_points(a, b, planes), 10000u);
     std::vector<double> ta, tb;
     for (const double s : c.domain.standoffs_m) {
         one.for_each_first_crossing(s, [&](std::int64_t, double t, const Vec3& x, const Vec3&) {
@@ -505,18 +512,7 @@ TEST(Trajectories, UnderDragTheBackgroundWalkGivesTheSameCrossings) {
     std::vector<TrajectoryRecorder::PlanePoints> a, b;
     background.first_crossing_points(planes, a);
     at_finish.first_crossing_points(planes, b);
-    ASSERT_EQ(a.size(), b.size());
-    std::size_t points = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        ASSERT_EQ(a[k].size(), b[k].size()) << planes[k];
-        for (std::size_t i = 0; i < a[k].size(); ++i) {
-            ASSERT_EQ(a[k][i].grain, b[k][i].grain);
-            EXPECT_EQ(a[k][i].x, b[k][i].x);
-            EXPECT_EQ(a[k][i].y, b[k][i].y);
-        }
-        points += a[k].size();
-    }
-    EXPECT_GT(points, 20000u);
+    EXPECT_GT(equal_plane_points(a, b, planes), 20000u);
     for (const double s : c.domain.standoffs_m) {
         std::vector<double> ta, tb;
         background.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
