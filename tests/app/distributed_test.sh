@@ -7,8 +7,10 @@
 set -uo pipefail
 bin=$1 mode=$2 mpiexec=${3:-}
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 fails=0
+# A failure keeps the directory (every sweep's points, outputs and tables),
+# and says where: a failure that happened once under load can be read later.
+trap 'if [ "$fails" = 0 ]; then rm -rf "$tmp"; else echo "kept for inspection: $tmp"; ls -lR "$tmp" | head -100; fi' EXIT
 fail() { echo "FAIL $*"; fails=$((fails + 1)); }
 same_table() {  # name dir
     if cmp -s "$tmp/threaded/results.csv" "$2/results.csv"; then echo "ok   $1"; else
