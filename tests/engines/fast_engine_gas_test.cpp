@@ -20,6 +20,7 @@
 #include "dedstream/gas/gas_model.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
+#include "paired_runs.hpp"
 
 using namespace dedstream;
 
@@ -268,17 +269,17 @@ TEST(FastEngineGas, ContactFreeGrainsFollowTheReferenceEnginesPath) {
 }
 
 // A dense stream in the jets: the collided fractions of both engines agree
-// within SPEC §9's tolerance, and the work plane's d86 and mean axial
-// velocity within three combined standard errors.
+// within SPEC §9's tolerance and grain by grain (paired_runs.hpp), and the
+// work plane's d86 and mean axial velocity within three combined standard errors.
 TEST(FastEngineGas, StreamInTheJetsAgreesWithTheReferenceEngine) {
     model::Case c = gas_case(model::GasModel::jets, 400, model::EngineKind::reference);
     c.process.carrier_gas_m3_s = 2 * units::litre_per_min;
     RunOptions o;
     o.keep_contacts = false;
-    const RunResult ref = run_case(c, o);
-    c.run.engine = model::EngineKind::fast;
-    const RunResult fast = run_case(c, o);
+    const test_support::EngineRuns runs(c, o);
+    const RunResult &ref = runs.reference, &fast = runs.fast;
     ASSERT_EQ(ref.standoffs.size(), fast.standoffs.size());
+    test_support::expect_paired_agreement(runs, "jets");
     for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
         const double se = std::hypot(ref.standoffs[s].standard_error, fast.standoffs[s].standard_error);
         EXPECT_GT(ref.standoffs[s].fraction, 0.02);

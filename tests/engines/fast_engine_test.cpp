@@ -14,6 +14,7 @@
 #include "dedstream/engines/two_grain_impact.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
+#include "paired_runs.hpp"
 
 using namespace dedstream;
 
@@ -396,6 +397,9 @@ TEST(FastEngine, EarlyContactsCoincideWithTheReferenceEngine) {
     }
 }
 
+// fast = reference on streams across the process window: the collided
+// fractions within SPEC §9's tolerance and, tighter, grain by grain (within
+// three standard errors of the paired difference: paired_runs.hpp).
 TEST(FastEngine, CollidedFractionsAgreeWithTheReferenceEngineWithinSpecTolerance) {
     struct Variant {
         double gas_l_min, radius_um, rate_g_min, dispersion_deg;
@@ -419,12 +423,12 @@ TEST(FastEngine, CollidedFractionsAgreeWithTheReferenceEngineWithinSpecTolerance
         c.process.deposition_rate_kg_s = v.rate_g_min * units::gram_per_min;
         c.process.dispersion_rad = v.dispersion_deg * units::deg;
         c.process.speed_model = v.speed;
-        c.run.engine = model::EngineKind::reference;
         RunOptions o;
         o.keep_contacts = false;
-        const RunResult ref = run_case(c, o);
-        c.run.engine = model::EngineKind::fast;
-        const RunResult fast = run_case(c, o);
+        const test_support::EngineRuns runs(c, o);
+        const RunResult &ref = runs.reference, &fast = runs.fast;
+        test_support::expect_paired_agreement(runs, std::to_string(v.gas_l_min) + " L/min " +
+                                                        std::to_string(v.radius_um) + " um");
         for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
             const double se = std::hypot(ref.standoffs[s].standard_error, fast.standoffs[s].standard_error);
             const double diff = fast.standoffs[s].fraction - ref.standoffs[s].fraction;
@@ -464,12 +468,11 @@ TEST(FastEngine, HertzMindlinCollidedFractionsAgreeWithTheReferenceEngineWithinS
         c.process.dispersion_rad = v.dispersion_deg * units::deg;
         c.contact.model = "hertz_mindlin";
         c.contact.restitution = v.restitution;
-        c.run.engine = model::EngineKind::reference;
         RunOptions o;
         o.keep_contacts = false;
-        const RunResult ref = run_case(c, o);
-        c.run.engine = model::EngineKind::fast;
-        const RunResult fast = run_case(c, o);
+        const test_support::EngineRuns runs(c, o);
+        const RunResult &ref = runs.reference, &fast = runs.fast;
+        test_support::expect_paired_agreement(runs, "Hertz-Mindlin, e " + std::to_string(v.restitution));
         most_collided = std::max(most_collided, ref.standoffs.back().fraction);
         for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
             const double se = std::hypot(ref.standoffs[s].standard_error, fast.standoffs[s].standard_error);
@@ -510,7 +513,8 @@ TEST(FastEngine, NoContactIsMissedInAPolydisperseStream) {
 }
 
 // fast = reference on polydisperse streams, to SPEC's tolerance (three
-// combined standard errors plus 0.01), over all grains and per size class.
+// combined standard errors plus 0.01), over all grains and per size class,
+// and grain by grain over all grains.
 TEST(FastEngine, PolydisperseCollidedFractionsAgreeWithTheReferenceEngine) {
     double z_sum = 0;
     int n = 0;
@@ -520,9 +524,9 @@ TEST(FastEngine, PolydisperseCollidedFractionsAgreeWithTheReferenceEngine) {
         RunOptions o;
         o.keep_contacts = false;
         o.work_plane = false;
-        const RunResult ref = run_case(c, o);
-        c.run.engine = model::EngineKind::fast;
-        const RunResult fast = run_case(c, o);
+        const test_support::EngineRuns runs(c, o);
+        const RunResult &ref = runs.reference, &fast = runs.fast;
+        test_support::expect_paired_agreement(runs, "polydisperse, seed " + std::to_string(seed));
         ASSERT_EQ(ref.size_classes.size(), 4u);
         ASSERT_EQ(fast.size_classes.size(), 4u);
         auto compare = [&](const StandoffResult& a, const StandoffResult& b, const char* what) {

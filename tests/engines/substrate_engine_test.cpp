@@ -14,6 +14,7 @@
 #include "dedstream/model/presets.hpp"
 #include "dedstream/observe/substrate_report.hpp"
 #include "dedstream/simulation.hpp"
+#include "paired_runs.hpp"
 
 using namespace dedstream;
 
@@ -229,20 +230,30 @@ TEST(Substrate, FastEngineHasTheReferenceEnginesImpactsInTheJets) {
 }
 
 // A dense stream that rebounds at 13 mm: the collided fractions and the
-// substrate's measures of both engines agree within SPEC §9's tolerance.
+// substrate's measures of both engines agree within SPEC §9's tolerance, and
+// the collided fractions grain by grain.
 TEST(Substrate, FastEngineAgreesWithTheReferenceEngineOnAReboundingSubstrate) {
     std::vector<RunResult> runs;
     std::vector<ImpactLog> logs(2);
+    const std::vector<double> standoffs = substrate_case(model::EngineKind::fast, 600).domain.standoffs_m;
+    std::vector<observe::CollidedFraction> collided(2, observe::CollidedFraction(standoffs, 600));
     for (model::EngineKind engine : {model::EngineKind::reference, model::EngineKind::fast}) {
         model::Case c = substrate_case(engine, 600);
         c.substrate.restitution = 0.6;
         c.substrate.melt_pool_diameter_m = 1.0 * units::mm;
         RunOptions o;
         o.keep_contacts = false;
-        o.observers.push_back(&logs[runs.size()]);
+        o.observers = {&logs[runs.size()], &collided[runs.size()]};
         runs.push_back(run_case(c, o));
     }
     const RunResult &ref = runs[0], &fast = runs[1];
+    // Grain by grain (paired_runs.hpp): with the grains that the work piece returns into the stream.
+    for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
+        const auto p = test_support::paired_collided_difference(collided[0], collided[1], s);
+        EXPECT_LE(std::abs(p.difference), 3.0 * p.standard_error)
+            << "stand-off " << s << ": " << p.a_only << " grains collided in the reference engine only, " << p.b_only
+            << " in the fast engine only";
+    }
     const double G = 600.0;
     auto agree = [&](double a, double b, const char* what) {
         const double se = std::sqrt(2 * a * (1 - a) / G), sf = std::sqrt(2 * b * (1 - b) / G);
