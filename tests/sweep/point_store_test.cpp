@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "dedstream/simulation.hpp"
+#include "dedstream/sweep/sweep_runner.hpp"
 
 using namespace dedstream;
 using namespace dedstream::sweep;
@@ -101,6 +104,42 @@ TEST(PointStore, ForeignClaimsExpireAfterTheTimeout) {
     remote.claimed_unix_s -= 7200;
     write_claim(store.claim_path(points[1]), remote);
     EXPECT_EQ(store.claim(points[1]), PointStore::Claim::ours);
+    std::filesystem::remove_all(dir);
+}
+
+// A worker killed while writing leaves files under temporary names; the next
+// sweep removes them once they are older than a live writer could be
+// writing them, and never a record, a claim or a fresh temporary file.
+TEST(PointStore, AbandonedTemporaryFilesAreRemovedOnceAMinuteOld) {
+    const auto dir = fresh_dir("abandoned");
+    const auto touch = [&](const std::filesystem::path& name, std::chrono::seconds age) {
+        std::ofstream(dir / name) << "x";
+        std::filesystem::last_write_time(dir / name, std::filesystem::file_time_type::clock::now() - age);
+    };
+    const std::chrono::seconds old(120), fresh(5);
+    const std::vector<std::filesystem::path> abandoned = {"points/1a2b.json.partial.4242.0",
+                                                          "points/1a2b.claim.new.4242.1",
+                                                          "points/3c4d.claim.stale.4242.2",
+                                                          "results.csv.partial.4242.3",
+                                                          "results.manifest.partial.4242.4"};
+    const std::vector<std::filesystem::path> kept = {
+        "points/1a2b.json", "points/3c4d.claim", "points/5e6f.json.partial.77.0", "points/5e6f.claim.new.77.1",
+        "results.csv",      "notes.partial.1.2", "points/x.partial.txt",          "points/1a2b.json.partial.12"};
+    for (const auto& f : abandoned) touch(f, old);
+    for (const auto& f : kept) touch(f, f.string().find("77") != std::string::npos ? fresh : old);
+    std::filesystem::create_directories(dir / "points" / "sub.partial.1.2");  // not a file: left
+
+    EXPECT_EQ(PointStore(dir).remove_abandoned_temporaries(), abandoned.size());
+    for (const auto& f : abandoned) EXPECT_FALSE(std::filesystem::exists(dir / f)) << f;
+    for (const auto& f : kept) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    EXPECT_TRUE(std::filesystem::exists(dir / "points" / "sub.partial.1.2"));
+    EXPECT_EQ(PointStore(dir).remove_abandoned_temporaries(), 0u);  // nothing left to remove
+
+    // A sweep starting in the directory does it.
+    touch("points/1a2b.json.partial.4242.9", old);
+    const auto points = expand(parse_sweep_text(spec_text, "s.toml", ".", {}));
+    prepare_sweep_directory(points, dir);
+    EXPECT_FALSE(std::filesystem::exists(dir / "points/1a2b.json.partial.4242.9"));
     std::filesystem::remove_all(dir);
 }
 

@@ -5,12 +5,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -210,6 +213,47 @@ bool PointStore::create_claim(const std::filesystem::path& path) const {
         throw std::runtime_error(
             fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(link_errno)));
     return linked;
+}
+
+namespace {
+// Whether `name` is `stem` + `marker` + "<pid>.<count>" for one of the
+// markers (the names write_file_atomically and the claims give their
+// temporary files), with `stem` any name when empty.
+bool temporary_name(const std::string& name, const std::string& stem, std::initializer_list<std::string_view> markers) {
+    for (const std::string_view marker : markers) {
+        const std::size_t at = name.find(marker);
+        if (at == std::string::npos || at == 0 || (!stem.empty() && name.compare(0, at, stem) != 0)) continue;
+        const std::string_view rest = std::string_view(name).substr(at + marker.size());
+        const std::size_t dot = rest.find('.');
+        auto digits = [](std::string_view d) {
+            return !d.empty() && std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; });
+        };
+        if (dot != std::string_view::npos && digits(rest.substr(0, dot)) && digits(rest.substr(dot + 1))) return true;
+    }
+    return false;
+}
+}  // namespace
+
+std::size_t PointStore::remove_abandoned_temporaries() const {
+    auto abandoned = [](const std::filesystem::path& f, bool in_points) {
+        const std::string name = f.filename().string();
+        return in_points ? temporary_name(name, "", {".json.partial.", ".claim.new.", ".claim.stale."})
+                         : temporary_name(name, "results.csv", {".partial."}) ||
+                               temporary_name(name, "results.manifest", {".partial."});
+    };
+    std::size_t removed = 0;
+    for (const bool in_points : {true, false}) {
+        std::error_code ec;
+        for (auto it = std::filesystem::directory_iterator(in_points ? dir_ / "points" : dir_, ec);
+             !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+            const std::filesystem::path& f = it->path();
+            std::error_code ignored;  // gone meanwhile, or not ours to remove: left
+            if (abandoned(f, in_points) && it->is_regular_file(ignored) && older_than(f, unfinished_claim_age) &&
+                std::filesystem::remove(f, ignored))
+                ++removed;
+        }
+    }
+    return removed;
 }
 
 void PointStore::store(const SweepPoint& p, const nlohmann::json& record) {

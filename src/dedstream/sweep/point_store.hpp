@@ -75,6 +75,14 @@ public:
     // Whether a claim's holder is gone (see above).
     bool is_stale(const ClaimOwner& owner) const;
 
+    // Removes what killed writers left behind under temporary names: a
+    // record, claim or table half written (`*.partial.*`, `*.claim.new.*`),
+    // a stale claim moved aside (`*.claim.stale.*`). Only once a minute old,
+    // as for an unfinished claim: a worker on another host may be writing
+    // one now. Records and claims themselves are never touched. Returns how
+    // many files it removed.
+    std::size_t remove_abandoned_temporaries() const;
+
 private:
     bool create_claim(const std::filesystem::path& path) const;  // false: the claim exists
     bool take_over_if_stale(const std::filesystem::path& claim);

@@ -98,6 +98,7 @@ std::optional<nlohmann::json> load_point(const std::filesystem::path& dir, const
 void prepare_sweep_directory(const std::vector<SweepPoint>& points, const std::filesystem::path& dir) {
     std::filesystem::create_directories(dir / "points");
     remove_foreign_table(points, dir);
+    PointStore(dir).remove_abandoned_temporaries();
 }
 
 PointResult run_point(PointStore& store, const SweepPoint& p, const SweepOptions& options) {
