@@ -5,7 +5,7 @@
 //
 //   build/bench/gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point densest|default]
 //                        [--only densest|default] [--gas none,jets,uniform] [--repeats R] [--work-plane]
-//                        [--report-grains K]
+//                        [--report-grains K] [--work]
 //
 // Part 1: per case and gas, the fast engine's CPU time (user + sys of the
 // process over the run, median of R = 3: on a shared machine wall time
@@ -21,7 +21,10 @@
 // skips it), engine alone and with the work plane, caustic and steady state,
 // the latter on one thread and on all (the recorder's walk of every path
 // after the run is the one parallel loop): wall and CPU time, and the
-// observers' share (with minus without), median of R.
+// observers' share (with minus without), median of R. --work adds, after
+// Part 1, what the fast engine did per grain in each run (engines::EngineWork:
+// events by kind, cell crossings, pair predictions and how they were settled,
+// paths planned and renewed, pieces integrated): where the time goes, counted.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -57,6 +60,21 @@ model::Case make_case(const Point& p, model::GasModel gas, std::int64_t grains, 
 }
 
 bool with_work_plane = false;
+
+// One row of the --work table: engines::EngineWork per grain.
+void print_work(const char* label, const char* gas, const engines::EngineWork& w, std::int64_t grains) {
+    const double g = static_cast<double>(grains);
+    auto per = [&](std::int64_t n) { return static_cast<double>(n) / g; };
+    const std::int64_t crossings = w.crossings_lateral + w.crossings_axial;
+    std::printf("%-34s %-8s %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %6.1f%% %7.1f %6.2f %7.2f %7.1f\n",
+                label, gas, per(w.events[0] + w.events[1] + w.events[2] + w.events[3] + w.events[4] + w.events[5]),
+                per(w.events[2]), per(w.events[3]), per(w.events[4]), per(w.events[5]), per(crossings),
+                per(w.crossings_lateral), per(w.crossings_axial), per(w.pair_predictions),
+                w.pair_predictions > 0
+                    ? 100.0 * static_cast<double>(w.pairs_apart_by_tubes) / static_cast<double>(w.pair_predictions)
+                    : 0.0,
+                per(w.touch_bounds), per(w.path_plans), per(w.path_renewals), per(w.pieces));
+}
 
 double cpu_seconds() {
     timespec t{};
@@ -109,6 +127,7 @@ const char* name(model::GasModel g) {
 
 int main(int argc, char** argv) {
     std::int64_t grains = 10000, reference_grains = 200, long_grains = 1000000, report_grains = 20000;
+    bool with_work = false;
     std::string only, gas_list = "none,jets,uniform", long_point = "default";
     int repeats = 3;
     for (int i = 1; i < argc; ++i) {
@@ -131,11 +150,13 @@ int main(int argc, char** argv) {
             with_work_plane = true;
         else if (a == "--report-grains" && i + 1 < argc)
             report_grains = std::atoll(argv[++i]);
+        else if (a == "--work")
+            with_work = true;
         else {
             std::fprintf(stderr,
                          "usage: gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point "
                          "densest|default] [--only densest|default] [--gas none,jets,uniform] [--repeats R] "
-                         "[--work-plane] [--report-grains K]\n");
+                         "[--work-plane] [--report-grains K] [--work]\n");
             return 2;
         }
     }
@@ -154,10 +175,17 @@ int main(int argc, char** argv) {
                 static_cast<long long>(reference_grains));
     std::printf("%-34s %-8s %9s %9s %9s %8s %8s %9s %12s %9s\n", "case", "gas", "fast cpu", "wall s", "ev/grain", "f13",
                 "f20", "x no gas", "ref cpu/scal", "speed-up");
+    struct WorkRow {
+        const char* label;
+        const char* gas;
+        engines::EngineWork work;
+    };
+    std::vector<WorkRow> work_rows;
     for (const Point& p : points) {
         double no_gas = 0.0;
         for (model::GasModel gas : gases) {
             const Timed fast = median_run(make_case(p, gas, grains, model::EngineKind::fast), repeats);
+            work_rows.push_back({p.label, name(gas), fast.result.stats.work});
             if (gas == model::GasModel::none) no_gas = fast.cpu_s;
             double ref_scaled = 0.0;
             if (reference_grains > 0) {
@@ -171,6 +199,14 @@ int main(int argc, char** argv) {
                         ref_scaled, ref_scaled / fast.cpu_s);
             std::fflush(stdout);
         }
+    }
+    if (with_work) {
+        std::printf("\nPart 1, work per grain (the fast engine's counts; the same in every repeat)\n");
+        std::printf("%-34s %-8s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %7s %7s\n", "case", "gas", "events",
+                    "touch", "step", "cross", "renew", "walls", "lateral", "axial", "pairs", "tubes", "bounds", "plans",
+                    "renews", "pieces");
+        for (const WorkRow& r : work_rows) print_work(r.label, r.gas, r.work, grains);
+        std::fflush(stdout);
     }
 
     if (long_grains > 0) {

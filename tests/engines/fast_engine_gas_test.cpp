@@ -10,11 +10,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <vector>
 
 #include "dedstream/contact/contact_law.hpp"
 #include "dedstream/core/constants.hpp"
+#include "dedstream/engines/domain_box.hpp"
 #include "dedstream/engines/fast_engine.hpp"
 #include "dedstream/engines/grid_time.hpp"
 #include "dedstream/gas/gas_model.hpp"
@@ -292,5 +294,60 @@ TEST(FastEngineGas, StreamInTheJetsAgreesWithTheReferenceEngine) {
             << "d86 ref " << a.value.d86_m << " fast " << b.value.d86_m;
         EXPECT_LT(std::abs(a.value.axial_velocity_m_s - b.value.axial_velocity_m_s),
                   3 * std::hypot(a.standard_error.axial_velocity_m_s, b.standard_error.axial_velocity_m_s));
+    }
+}
+
+// What the engine counts of its own work (engines::EngineWork, bench/gas_cost
+// --work): for one grain in the jets, exactly the pieces of its path from its
+// anchor to the piece in which it leaves the box (walked here with the law),
+// one plan and a renewal per renew event; for streams, counts that add up.
+TEST(FastEngineGas, TheEngineCountsItsWork) {
+    model::Case one = gas_case(model::GasModel::jets, 1, model::EngineKind::fast);
+    FlightLog log;
+    RunOptions o;
+    o.observers = {&log};
+    o.work_plane = false;
+    const engines::EngineWork w = run_case(one, o).stats.work;
+    ASSERT_EQ(log.flights.at(0).size(), 1u);
+    const FlightLog::Anchor& a = log.flights.at(0).front();
+    const auto law = gas::drag_law_of(one);
+    const engines::DomainBox box = engines::domain_box_of(one);
+    std::int64_t pieces = 0;
+    law->walk(a.t, a.x, a.v, log.radius.at(0), [&](const motion::DragPiece& p) {
+        ++pieces;
+        return !(law->time_to_exit(p, p.t0, box) < std::numeric_limits<double>::infinity());
+    });
+    EXPECT_GT(pieces, 20);
+    EXPECT_EQ(w.pieces, pieces);
+    EXPECT_EQ(w.path_plans, 1);
+    EXPECT_EQ(w.path_renewals, w.events[5]);
+    EXPECT_EQ(w.path_renewals, (pieces - 2) / 7);  // the plan holds 8 pieces, each renewal 7 more (8, the kept one)
+    EXPECT_EQ(w.pair_predictions, 0);
+
+    for (const model::GasModel gas : {model::GasModel::none, model::GasModel::jets}) {
+        const model::Case c = gas_case(gas, 300, model::EngineKind::fast);
+        const RunResult r = run_case(c, o);
+        const engines::EngineWork& s = r.stats.work;
+        const std::string what = model::to_string(gas);
+        std::int64_t events = 0;
+        for (const std::int64_t n : s.events) events += n;
+        EXPECT_EQ(events, r.stats.events) << what;
+        EXPECT_EQ(s.events[0], 300) << what;  // one insertion each
+        EXPECT_GT(s.crossings_lateral, 0) << what;
+        EXPECT_GT(s.crossings_axial, 0) << what;
+        EXPECT_LE(s.crossings_lateral + s.crossings_axial, s.events[4]) << what;
+        EXPECT_GT(s.pair_predictions, 300) << what;
+        if (gas == model::GasModel::none) {
+            EXPECT_EQ(s.pieces + s.path_plans + s.path_renewals + s.pairs_apart_by_tubes + s.touch_bounds, 0) << what;
+        } else {
+            // Each entry, and after each contact its grains' new flights (none for a grain that leaves in contact).
+            EXPECT_GT(s.path_plans, 300) << what;
+            EXPECT_LE(s.path_plans, 300 + 2 * r.contacts) << what;
+            EXPECT_GT(s.path_renewals, 300) << what;
+            EXPECT_GT(s.pieces, 20 * 300) << what;
+            EXPECT_GT(s.pairs_apart_by_tubes, s.pair_predictions / 2) << what;
+            EXPECT_LT(s.pairs_apart_by_tubes, s.pair_predictions) << what;
+            EXPECT_GT(s.touch_bounds, 0) << what;
+        }
     }
 }

@@ -11,6 +11,20 @@
 
 namespace dedstream::engines {
 
+// What the fast engine did, counted as it runs (the reference engine leaves
+// these zero): what bench/gas_cost --work reports per grain, so that the
+// cost of a case can be explained, not only timed. Counting changes no result.
+struct EngineWork {
+    std::int64_t events[6] = {};  // taken off the queue, by EventKind (insert, exit, touch, step, cross, renew)
+    std::int64_t crossings_lateral = 0, crossings_axial = 0;  // cell walls crossed (x or y; z)
+    std::int64_t pair_predictions = 0;                        // touch predictions for a pair of free grains
+    std::int64_t pairs_apart_by_tubes = 0;                    // under drag: of those, settled by the paths' tubes alone
+    std::int64_t touch_bounds = 0;                            // under drag: lower bounds taken from the held pieces
+    std::int64_t path_plans = 0;     // under drag: free paths started (entries and contact ends)
+    std::int64_t path_renewals = 0;  // under drag: held pieces renewed at their horizon
+    std::int64_t pieces = 0;         // under drag: pieces the engine integrated
+};
+
 struct RunStats {
     double timestep_s = 0.0;
     double simulated_s = 0.0;
@@ -21,6 +35,7 @@ struct RunStats {
     std::int64_t insertion_redraws = 0;  // positions redrawn because a real grain was in the way
     std::int64_t neighbour_rebuilds = 0;
     std::int64_t events = 0;  // events processed (event-driven engines)
+    EngineWork work;
 };
 
 // Receives progress from long runs; called from the engine's thread.

@@ -203,6 +203,7 @@ void FastRun::report_progress(double t) {
 
 void FastRun::handle(const Event& e) {
     ++stats_.events;
+    ++stats_.work.events[static_cast<int>(e.kind())];
     switch (e.kind()) {
         case EventKind::insert: on_insert(e); break;
         case EventKind::exit: on_exit(e); break;
@@ -282,6 +283,8 @@ void FastRun::make_free(std::int64_t g, double t_anchor, const Vec3& x, const Ve
         motion::DragPiece first = drag_->first_piece(t_anchor, x, v, radius_[i]);
         while (first.t1() < t_now) first = drag_->next_piece(first);
         path_[i].plan(*drag_, first, t_now, box_, path_pieces, &path_pool_);
+        ++stats_.work.path_plans;
+        stats_.work.pieces += static_cast<std::int64_t>(first.index) + static_cast<std::int64_t>(path_[i].size());
     } else {
         flight_[i] = law_.start(t_anchor, x, v);
     }
@@ -390,6 +393,8 @@ void FastRun::on_renew(const Event& e) {
     const auto i = static_cast<std::size_t>(e.a);
     if (path_[i].generation() != e.counter_b) return;
     path_[i].extend(*drag_, box_, path_pieces);
+    ++stats_.work.path_renewals;
+    stats_.work.pieces += static_cast<std::int64_t>(path_[i].size()) - 1;  // the first is the one kept
     const std::int64_t first = first_step_at_or_after(e.time, dt_);
     predict_exit(e.a, e.time, first);
     predict_wall_touch(e.a, e.time, first);
@@ -533,6 +538,7 @@ void FastRun::on_cross(const Event& e) {
     if (drag_ && path_[static_cast<std::size_t>(e.a)].generation() != e.counter_b) return;  // an earlier plan's
     const int axis = e.axis();
     const int direction = e.direction();
+    ++(axis == 2 ? stats_.work.crossings_axial : stats_.work.crossings_lateral);
     grid_.step_cell(e.a, axis, direction);
     const std::int64_t first = first_step_at_or_after(e.time, dt_);
     grid_.for_each_in_new_slab(grid_.cell(e.a), axis, direction,
@@ -544,6 +550,7 @@ void FastRun::on_cross(const Event& e) {
 // candidates recede or miss; those are rejected with a few multiplications.
 void FastRun::predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
     if (!case_.contact.enabled) return;  // grains pass through each other: nothing to predict
+    ++stats_.work.pair_predictions;
     const double reach = radius_[static_cast<std::size_t>(i)] + radius_[static_cast<std::size_t>(j)];
     if (drag_) return predict_touch_under_drag(i, j, t_now, first_step, reach);
     const double s =
@@ -582,10 +589,14 @@ void FastRun::predict_touch_under_drag(std::int64_t i, std::int64_t j, double t_
     const std::int64_t k_exit = std::min(exit_step_[ui], exit_step_[uj]);
     const double until = std::min(
         {path_[ui].horizon_s(), path_[uj].horizon_s(), step_time(exit_step_[ui], dt_), step_time(exit_step_[uj], dt_)});
-    if (!(t_now < until) || tubes_apart_until(ui, uj, t_now, reach, until)) return;  // most pairs
+    if (!(t_now < until) || tubes_apart_until(ui, uj, t_now, reach, until)) {  // most pairs
+        ++stats_.work.pairs_apart_by_tubes;
+        return;
+    }
     double t = t_now;
     std::int64_t k_from = first_step;
     for (int checks = 0;; ++checks) {
+        ++stats_.work.touch_bounds;
         const double s = touch_lower_bound(i, j, t, reach, until);
         if (!(t + s < until)) return;
         const std::int64_t k = s == 0.0 ? k_from : std::max(k_from, first_step_at_or_after(t + s, dt_));
