@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
+#include <vector>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/observe/measurements.hpp"
 #include "dedstream/simulation.hpp"
@@ -98,6 +101,31 @@ TEST(ReferenceEngine, ContactsHappenAroundTheFocusWithoutDispersion) {
     // intersection. Neighbouring streams (0.75 mm radius, 19.25 deg) first
     // touch at z = (4.54 - 1.093) / tan(19.25 deg) = 9.87 mm.
     for (const auto& k : r.contact_log) EXPECT_GT(k.point.z, 9.8e-3);
+    // Each stream's cylinder is symmetric under point reflection through the
+    // focus (13 mm, on every axis), so the region where two overlap is too
+    // (z -> 2 focus - z): a contact of two grains that met none before is
+    // above 2 * 13 - 9.8 mm as well. (A grain deflected earlier can meet
+    // another deeper: the deepest contact here is at 17.8 mm.)
+    const double focus = inflow::focus_depth_m(c.nozzle);
+    ASSERT_NEAR(focus, 13e-3, 0.01e-3);
+    std::vector<observe::ContactRecord> by_onset(r.contact_log.begin(), r.contact_log.end());
+    std::sort(by_onset.begin(), by_onset.end(),
+              [](const auto& a, const auto& b) { return a.onset_time_s < b.onset_time_s; });
+    std::set<std::int64_t> touched;
+    std::vector<double> z;
+    for (const auto& k : by_onset) {
+        if (!touched.contains(k.grain_i) && !touched.contains(k.grain_j)) {
+            EXPECT_LT(k.point.z, 2 * focus - 9.8e-3) << k.grain_i << ", " << k.grain_j;
+        }
+        touched.insert({k.grain_i, k.grain_j});
+        z.push_back(k.point.z);
+    }
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    const double median = z[z.size() / 2];
+    // The band is centred on the focus, where all four streams overlap: the
+    // median contact is there, to ~4 of its standard errors (~0.13 mm: the
+    // middle half of the 128 contacts spans 1.6 mm).
+    EXPECT_NEAR(median, focus, 0.5e-3);
 }
 
 TEST(ReferenceEngine, RunsInEveryValidConfiguration) {

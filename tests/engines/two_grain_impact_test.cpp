@@ -98,6 +98,18 @@ TEST(ObliqueImpact, EqualGrainsDeflectEquallyAndSpinAlike) {
     EXPECT_NEAR(r.deflection_deg[0], r.deflection_deg[1], 1e-9);
     EXPECT_NEAR(r.post_spin[0].z, r.post_spin[1].z, 1e-6 * std::abs(r.post_spin[0].z));
     EXPECT_GT(std::abs(r.post_spin[0].z), 0.0);  // friction made them spin
+    // Angular momentum about each grain's centre: the tangential impulse J_t
+    // acts at the lever r - overlap / 2 (contact_geometry.hpp), so
+    // I omega = r J_t (1 - x) with 0 <= x <= max overlap / 2r, I = 2/5 m r^2.
+    const double radius = 15e-6, m = mass(radius);
+    const double rigid_lever_spin = 5.0 * r.tangential_impulse_n_s / (2.0 * m * radius);
+    const double shortest_lever = 1.0 - r.max_overlap_m / (2.0 * radius);
+    for (const Vec3& spin : r.post_spin) {
+        EXPECT_EQ(spin.x, 0.0);  // the impact is in the x-y plane: spin about z only
+        EXPECT_EQ(spin.y, 0.0);
+        EXPECT_LE(std::abs(spin.z), rigid_lever_spin * (1 + 1e-9));
+        EXPECT_GE(std::abs(spin.z), rigid_lever_spin * shortest_lever * (1 - 1e-9));
+    }
 }
 
 TEST(ObliqueImpact, OutcomeConvergesAsTheStepShrinks) {

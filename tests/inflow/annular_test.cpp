@@ -12,6 +12,7 @@
 #include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
+#include "engines/paired_runs.hpp"
 
 using namespace dedstream;
 
@@ -122,7 +123,8 @@ TEST(AnnularNozzle, DispersionIsAboutEachGrainsAim) {
 }
 
 // An annular stream runs in both engines with every grain accounted for, and
-// they agree to SPEC's tolerance.
+// they agree to SPEC's tolerance and grain by grain: both runs see the same
+// inflow, so the paired difference (paired_runs.hpp) is the sharper check.
 TEST(AnnularNozzle, BothEnginesRunItAndAgree) {
     model::Case c = annular_case(400, 5.0);
     c.process.deposition_rate_kg_s = 50 * units::gram_per_min;
@@ -130,12 +132,12 @@ TEST(AnnularNozzle, BothEnginesRunItAndAgree) {
     RunOptions o;
     o.keep_contacts = false;
     o.work_plane = false;
-    c.run.engine = model::EngineKind::reference;
-    const RunResult ref = run_case(c, o);
-    c.run.engine = model::EngineKind::fast;
-    const RunResult fast = run_case(c, o);
+    const test_support::EngineRuns runs(c, o);
+    const RunResult &ref = runs.reference, &fast = runs.fast;
     EXPECT_EQ(ref.stats.grains_left, 400);
     EXPECT_EQ(fast.stats.grains_left, 400);
+    ASSERT_EQ(ref.standoffs.size(), fast.standoffs.size());
+    test_support::expect_paired_agreement(runs, "annular");
     for (std::size_t s = 0; s < ref.standoffs.size(); ++s) {
         const double se = std::hypot(ref.standoffs[s].standard_error, fast.standoffs[s].standard_error);
         EXPECT_LT(std::abs(fast.standoffs[s].fraction - ref.standoffs[s].fraction), 3 * se + 0.01);

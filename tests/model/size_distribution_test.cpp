@@ -110,6 +110,25 @@ TEST(LognormalPowder, SampledVolumeWeightedDValuesMatchTheRequest) {
     EXPECT_LE(d.back(), 2 * s.max_radius_m());
 }
 
+// The exact volume quantiles in closed form. The volume distribution is a
+// normal in ln d split at D50 (sigma_lo below, sigma_hi above, half the volume
+// each) cut at z = -/+2.326 on either side: both halves lose the same tail
+// share, so the truncated CDF in either half is (Phi(z) - Phi(-2.326)) /
+// (Phi(2.326) - Phi(-2.326)) with z = ln(d / D50) / sigma_half, and
+// D_p = D50 exp(sigma_half Phi^-1(lo + (hi - lo) p)), lo/hi = Phi(-/+2.326).
+TEST(LognormalPowder, VolumeQuantilesAreTheTruncatedSplitLognormals) {
+    const auto s = model::SizeDistribution::of(lognormal_case().powder);
+    const double s_lo = std::log(32.0 / 20.0) / 1.2816, s_hi = std::log(45.0 / 32.0) / 1.2816;
+    const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+    const double lo = phi(-2.326), hi = phi(2.326);
+    for (double p : {0.0, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 1.0}) {
+        const double z = model::normal_quantile(lo + (hi - lo) * p);
+        const double expected = 32 * um * std::exp((p < 0.5 ? s_lo : s_hi) * z);
+        EXPECT_NEAR(s.volume_quantile_m(p) / expected, 1.0, 1e-12) << "D" << 100 * p;
+        EXPECT_NEAR(s.volume_cdf(expected), p, 1e-12) << "D" << 100 * p;
+    }
+}
+
 // Hatch-Choate: for one sigma the number median is D50 exp(-3 sigma^2).
 // (Without truncation to speak of: d_min, d_max far out.)
 TEST(LognormalPowder, NumberMedianIsHatchChoate) {

@@ -22,6 +22,16 @@ model::Case with(const std::vector<std::string>& sets) {
     return io::build_case(t);
 }
 
+// Every grain's entry time, as the engine reports it.
+class EntryTimes final : public Observer {
+public:
+    explicit EntryTimes(std::int64_t grains) : times_s(static_cast<std::size_t>(grains), -1.0) {}
+    void on_grain_inserted(std::int64_t grain, double time_s, const Vec3&, const Vec3&, double) override {
+        times_s[static_cast<std::size_t>(grain)] = time_s;
+    }
+    std::vector<double> times_s;
+};
+
 }  // namespace
 
 // A synthetic converging cone without gravity: grains start on a ring of
@@ -53,7 +63,11 @@ TEST(StreamReport, TheWaistOfAConvergingConeIsAtItsFocus) {
     const StreamReport r = make_stream_report(rec, none, s);
     ASSERT_EQ(r.caustic.z_m.size(), 80u);
     EXPECT_NEAR(r.caustic.waist_z_m, focus, 1e-12);
-    EXPECT_LT(r.caustic.waist_d86_m, jitter * std::sqrt(2.0));  // inside the jitter square's diagonal
+    // d86 of a uniform square of side L about its centre: the circle holding
+    // 86.5 % of its area, pi R^2 - 4 (R^2 acos(L / 2R) - (L / 2) sqrt(R^2 - L^2 / 4))
+    // = 0.865 L^2, has 2R = 1.0717 L; its standard error at 4000 grains is
+    // 0.006 L (delta method and Monte Carlo alike): four of them.
+    EXPECT_NEAR(r.caustic.waist_d86_m, 1.0717 * jitter, 0.025 * jitter);
     // Away from the focus the cone widens linearly: d86 at 5 mm about half that at 0.25 mm... and
     // symmetric: d86 at 5 mm and at 15 mm are the same to sampling error.
     const auto at = [&](double z) { return r.caustic.d86_m[static_cast<std::size_t>(std::lround(z / 0.25e-3)) - 1]; };
@@ -66,7 +80,12 @@ TEST(StreamReport, TheWaistOfAConvergingConeIsAtItsFocus) {
 // The steady-state values are those of the grains entered in the window.
 TEST(StreamReport, SteadyStateUsesOnlyTheWindowsGrains) {
     const model::Case c = with({"run.steady_state_grains=3000", "process.deposition_rate_g_min=50"});
-    const RunResult r = run_case(c);
+    const std::int64_t total = inflow::InflowSource(c).total();
+    CollidedFraction collided(c.domain.standoffs_m, total);
+    EntryTimes entries(total);
+    RunOptions o;
+    o.observers = {&collided, &entries};
+    const RunResult r = run_case(c, o);
     const auto& s = r.stream.steady_state;
     EXPECT_EQ(s.grains, 3000);
     ASSERT_EQ(s.work_plane.size(), 2u);
@@ -76,6 +95,22 @@ TEST(StreamReport, SteadyStateUsesOnlyTheWindowsGrains) {
     // Its fractions count the window's grains only: n / 3000 exactly.
     EXPECT_DOUBLE_EQ(s.collided_fraction[1] * 3000, static_cast<double>(s.collided_grains[1]));
     EXPECT_LE(s.collided_grains[1], r.standoffs[1].collided_grains);
+    // Recounted from the test's own observers: the grains entered within
+    // [window_begin, window_end], and of those the ones that collided.
+    ASSERT_EQ(s.collided_grains.size(), c.domain.standoffs_m.size());
+    for (std::size_t k = 0; k < c.domain.standoffs_m.size(); ++k) {
+        std::int64_t in_window = 0, collided_in_window = 0;
+        for (std::int64_t g = 0; g < total; ++g) {
+            const double t = entries.times_s[static_cast<std::size_t>(g)];
+            if (t < s.window_begin_s || t > s.window_end_s) continue;
+            ++in_window;
+            collided_in_window += collided.collided(k, g) ? 1 : 0;
+        }
+        EXPECT_EQ(in_window, 3000);
+        EXPECT_EQ(s.collided_grains[k], collided_in_window) << "stand-off " << k;
+        EXPECT_EQ(collided.collided_grains(k), r.standoffs[k].collided_grains) << "stand-off " << k;
+        EXPECT_LT(collided_in_window, collided.collided_grains(k)) << "stand-off " << k;  // the window is a part
+    }
 }
 
 // contact.enabled = false: no contacts, the same inflow, in both engines.

@@ -47,6 +47,35 @@ void expect_same_points(const TrajectoryRecorder::PlanePoints& all, const std::v
     }
 }
 
+// Where gravity alone puts grain 0 of begin_a_contact at its contact's onset (0.5 us).
+constexpr double onset_s = 0.5e-6;
+constexpr double ballistic_onset_z = 4.999e-3 + 1.0 * onset_s + 0.5 * 9.81 * onset_s * onset_s;
+
+// A crossing of plane s on the straight drift ending at (t1, x1): its time
+// and position follow from the drift's velocity and that end alone.
+void expect_on_the_drift_ending_at(const Crossing& c, double s, double t1, const Vec3& x1) {
+    EXPECT_NEAR(c.position.z, s, 1e-18);
+    EXPECT_NEAR(c.time_s, t1 - (x1.z - s) / c.velocity.z, 1e-18);
+    EXPECT_NEAR(c.position.x, x1.x - c.velocity.x * (t1 - c.time_s), 1e-18);
+}
+
+// Under drag the drift's start, the onset, lies beyond gravity's parabola by
+// a t^2 / 2 with the drag's acceleration at entry a = (u - v) f(Re) / tau
+// (Schiller-Naumann: f = 1 + 0.15 Re^0.687; tau = rho d^2 / (18 mu)): ~6e-11 m.
+// The next term, a' t^3 / 6 with a' ~ -1.3 (f / tau) a (f grows as Re^0.3
+// here), is -1.3e-15 m.
+void expect_drift_starts_at_the_dragged_onset(const Crossing& c, const model::Case& k, const Vec3& v0, double t1,
+                                              const Vec3& x1) {
+    const double d = 30e-6;  // begin_a_contact's grain
+    const Vec3 relative = Vec3{k.gas.velocity_m_s[0], k.gas.velocity_m_s[1], k.gas.velocity_m_s[2]} - v0;
+    const double re = k.gas.density_kg_m3 * d * norm(relative) / k.gas.viscosity_pa_s;
+    const double tau = k.powder.density_kg_m3 * d * d / (18 * k.gas.viscosity_pa_s);
+    const Vec3 a = relative * ((1 + 0.15 * std::pow(re, 0.687)) / tau);
+    const Vec3 start = x1 - c.velocity * (t1 - onset_s);
+    EXPECT_NEAR(start.z, ballistic_onset_z + 0.5 * a.z * onset_s * onset_s, 3e-15);
+    EXPECT_NEAR(start.x, v0.x * onset_s + 0.5 * a.x * onset_s * onset_s, 3e-15);
+}
+
 // Grain 0 from z = 4.999 mm at 1 m/s down; a contact with grain 1 begins at
 // 0.5 us; the stepper's drifts: (1 us, z = 4.9996 mm), then across z = 5 mm
 // sideways to (2 us, 5.0006 mm); then free again, sideways at 1 m/s, until `left_s`.
@@ -191,8 +220,14 @@ TEST(Trajectories, ACrossingInsideAContactIsOnTheDriftLine) {
     rec2.finish();
     const auto y = rec2.first_crossing(0, 4.99955e-3);  // the onset is at z = 4.9995 mm
     ASSERT_TRUE(y);
-    EXPECT_GT(y->time_s, 0.5e-6);
-    EXPECT_LT(y->time_s, 1e-6);
+    // On the line from the onset (on gravity's parabola) to the step: an
+    // eighth of the way, but for gravity's 1.2e-12 m (1.3e-12 s sooner).
+    const double w = (4.99955e-3 - ballistic_onset_z) / (4.9999e-3 - ballistic_onset_z);
+    EXPECT_NEAR(y->time_s, onset_s + w * (1e-6 - onset_s), 1e-18);
+    EXPECT_NEAR(y->position.z, 4.99955e-3, 1e-18);
+    EXPECT_EQ(y->position.x, 0.0);
+    EXPECT_EQ(y->position.y, 0.0);
+    EXPECT_NEAR(y->velocity.z, (4.9999e-3 - ballistic_onset_z) / (1e-6 - onset_s), 1e-9);
 }
 
 // Many planes at once along a path with a contact: the planes crossed on the
@@ -468,8 +503,9 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
             << planes[k];  // single precision
     }
     const auto partial = rec.first_crossing(0, 4.99955e-3);
-    EXPECT_GT(partial->time_s, 0.5e-6);
-    EXPECT_LT(partial->time_s, 1e-6);
+    ASSERT_TRUE(partial);
+    expect_on_the_drift_ending_at(*partial, 4.99955e-3, 1e-6, {0, 0, 4.9996e-3});
+    expect_drift_starts_at_the_dragged_onset(*partial, c, {0, 0, 1.0}, 1e-6, {0, 0, 4.9996e-3});
     // The stepper's drift, kept in full: on the drift line, as without gas.
     std::int64_t visited = 0;
     rec.for_each_first_crossing(5e-3, [&](std::int64_t g, double time, const Vec3& x, const Vec3& v) {
@@ -553,8 +589,9 @@ TEST(Trajectories, UnderDragTheBackgroundWalkFindsTheOnsetAsFinishDoes) {
     EXPECT_EQ(background.walked_in_background(), 1);
     const auto a = background.first_crossing(0, 4.99955e-3), b = at_finish.first_crossing(0, 4.99955e-3);
     ASSERT_TRUE(a && b);
-    EXPECT_GT(a->time_s, 0.5e-6);  // on the partial drift from the onset
-    EXPECT_LT(a->time_s, 1e-6);
+    // On the partial drift from the onset.
+    expect_on_the_drift_ending_at(*a, 4.99955e-3, 1e-6, {1e-7, 0, 4.9996e-3});
+    expect_drift_starts_at_the_dragged_onset(*a, c, {0.2, 0, 1.0}, 1e-6, {1e-7, 0, 4.9996e-3});
     EXPECT_EQ(a->time_s, b->time_s);
     EXPECT_EQ(a->position.x, b->position.x);
     EXPECT_EQ(a->velocity.x, b->velocity.x);
