@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "dedstream/core/constants.hpp"
 #include "dedstream/engines/two_grain_impact.hpp"
+#include "dedstream/io/case_error.hpp"
 #include "dedstream/io/impact_input.hpp"
 
 namespace dedstream::app {
@@ -57,7 +58,8 @@ void add_collide_command(CLI::App& app, int& exit_code) {
     CLI::App* cmd = app.add_subcommand("collide", "One two-grain impact (centre-of-mass frame, no gravity)");
     cmd->add_option("--radius-um", a->radius_um, fmt::format("Radius of grain 1 [um], {}", ranges::radius))
         ->capture_default_str();
-    cmd->add_option("--radius2-um", a->radius2_um, "Radius of grain 2 [um] (default: as grain 1)");
+    CLI::Option* radius2 =
+        cmd->add_option("--radius2-um", a->radius2_um, "Radius of grain 2 [um] (default: as grain 1)");
     cmd->add_option("--relative-speed", a->relative_speed, fmt::format("Relative speed V [m/s], {}", ranges::speed))
         ->capture_default_str();
     cmd->add_option("--impact-parameter", a->impact_parameter,
@@ -76,7 +78,13 @@ void add_collide_command(CLI::App& app, int& exit_code) {
         ->type_name("KEY=VALUE")
         ->allow_extra_args(false);
     cmd->add_flag("--json", *json, "Print one JSON object on stdout (com_deflection_deg: centre-of-mass frame)");
-    cmd->callback([a, json, &exit_code] { exit_code = collide(*a, *json); });
+    cmd->callback([a, json, radius2, &exit_code] {
+        // Not given is NaN inside ImpactOptions ("as grain 1"): a NaN given is an error, not that default.
+        if (radius2->count() > 0 && std::isnan(a->radius2_um))
+            throw io::CaseError(fmt::format("invalid value for --radius2-um: {} (allowed: {})",
+                                            radius2->as<std::string>(), io::impact_ranges::radius));
+        exit_code = collide(*a, *json);
+    });
 }
 
 }  // namespace dedstream::app

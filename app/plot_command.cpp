@@ -54,6 +54,19 @@ void check_run_directory(const std::string& dir) {
                         dir));
 }
 
+// --out: a directory the figures can be written in, made here, so that a bad
+// path is an error that names it rather than the plotting script's traceback.
+void check_figure_directory(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+        throw io::CaseError(
+            fmt::format("invalid value for --out: {} (cannot make a directory there{}; allowed: a "
+                        "directory to write the figures in)",
+                        dir, ec ? ": " + ec.message() : ": a file of that name exists"));
+}
+
 // The environment of the child: this one with the package directory first on PYTHONPATH.
 std::vector<std::string> child_environment() {
     std::vector<std::string> env;
@@ -101,6 +114,7 @@ int plot(const PlotArgs& a) {
                         "directory, or two to compare)",
                         a.run_dirs.size()));
     for (const auto& d : a.run_dirs) check_run_directory(d);
+    if (!a.out_dir.empty()) check_figure_directory(a.out_dir);
     const char* python = std::getenv("DEDSTREAM_PYTHON");
     std::vector<std::string> argv = {python ? python : "/usr/bin/python3", "-m", "dedstream.figures.run"};
     argv.insert(argv.end(), a.run_dirs.begin(), a.run_dirs.end());

@@ -77,6 +77,11 @@ std::vector<int> parse_figures(const std::string& text) {
                 fmt::format("invalid value for --figures: {} (allowed: a comma-separated list of 4, 5, "
                             "6, 7, 8)",
                             text));
+        if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end())
+            throw io::CaseError(
+                fmt::format("invalid value for --figures: {} ({} is listed twice; allowed: each "
+                            "figure once)",
+                            text, item));
         out.push_back(std::stoi(item));
     }
     if (out.empty()) throw io::CaseError("invalid value for --figures: empty (allowed: e.g. 4,5,6,7,8)");
@@ -95,8 +100,17 @@ std::vector<std::string> parse_studies(const std::string& text) {
                 fmt::format("invalid value for --studies: {} (allowed: a comma-separated list of {}, "
                             "or none)",
                             text, allowed));
+        if (std::find(out.begin(), out.end(), item) != out.end())
+            throw io::CaseError(
+                fmt::format("invalid value for --studies: {} ({} is listed twice; allowed: each study once)", text,
+                            item));
         out.push_back(item);
     }
+    // No study is "none", said so; an empty value is more likely a script's unset variable.
+    if (out.empty())
+        throw io::CaseError(
+            fmt::format("invalid value for --studies: empty (allowed: a comma-separated list of {}, or none)",
+                        allowed));
     return out;
 }
 

@@ -15,6 +15,7 @@
 #include "dedstream/engines/cost_estimate.hpp"
 #include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/io/run_directory.hpp"
@@ -192,6 +193,10 @@ int run(const RunArgs& args) {
     if (args.write_inflow) request.outputs.push_back("inflow");
     if (args.vtk) request.outputs.push_back("vtk");
     if (args.out_given) request.out = args.out_dir;
+    // Without a directory to write them in, these would be computed and silently dropped.
+    if (!args.out_given && (args.write_inflow || args.vtk || !args.outputs.empty()))
+        throw io::CaseError(fmt::format("{} needs --out DIR (allowed: with --out, the directory to write it in)",
+                                        args.vtk ? "--vtk" : (args.write_inflow ? "--write-inflow" : "--output")));
     request.inflow_file = args.inflow_file;
     const io::PreparedRun prepared = io::prepare_run(request);  // refuses what cannot run before any work
     const engines::CostEstimate& estimate = prepared.estimate;

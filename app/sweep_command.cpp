@@ -34,6 +34,7 @@ struct SweepArgs {
     std::string threads_text = "0";
     bool threads_given = false;
     std::string shard_text;
+    bool shard_given = false;  // --shard "" is an error (parse_shard says so), not "no --shard"
     bool quiet = false;
 };
 
@@ -92,7 +93,7 @@ int sweep(const SweepArgs& a) {
     // Checked before the sweep file is read, as options.
     const int threads = static_cast<int>(integer_option("--threads", a.threads_text, 0, 1024, threads_allowed));
     const std::optional<sweep::Shard> shard =
-        a.shard_text.empty() ? std::nullopt : std::optional(sweep::parse_shard(a.shard_text));
+        a.shard_given ? std::optional(sweep::parse_shard(a.shard_text)) : std::nullopt;
     const bool mpi = mpi_launched_ranks() > 1;
     if (mpi && shard)
         throw io::CaseError("invalid --shard " + a.shard_text +
@@ -145,14 +146,16 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
         ->allow_extra_args(false);
     threads_opt = cmd->add_option("--threads", a->threads_text, "Points run at once, 0 to 1024 (default 0: all cores)")
                       ->type_name("N");
-    cmd->add_option("--shard", a->shard_text,
-                    "Run as shard K of N (1 <= K <= N) into a store shared with the other shards: its own points, "
-                    "then unclaimed ones of others; the shard that stores the last point writes results.csv")
-        ->type_name("K/N");
+    CLI::Option* shard_opt =
+        cmd->add_option("--shard", a->shard_text,
+                        "Run as shard K of N (1 <= K <= N) into a store shared with the other shards: its own points, "
+                        "then unclaimed ones of others; the shard that stores the last point writes results.csv")
+            ->type_name("K/N");
     cmd->add_flag("--quiet", a->quiet, "No progress bar");
-    cmd->callback([a, out, threads_opt, &exit_code] {
+    cmd->callback([a, out, threads_opt, shard_opt, &exit_code] {
         a->out_given = out->count() > 0;
         a->threads_given = threads_opt->count() > 0;
+        a->shard_given = shard_opt->count() > 0;
         exit_code = sweep(*a);
     });
 }

@@ -140,11 +140,19 @@ check sweep 0 '4 points \(4 run now, 0 reused\)' -- "$bin" sweep "$tmp/s.toml" -
 check sweep_resume 0 '4 points \(0 run now, 4 reused\)' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep" --quiet
 [ "$(wc -l <"$tmp/sweep/results.csv")" = 5 ] && passes=$((passes+1)) || { echo "FAIL sweep rows"; fails=$((fails+1)); }
 check sweep_bad_key 2 'unknown key powder.size' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep2" --set powder.size=3
+# Empty and repeated option values (an unset shell variable) ran as if the option were absent.
+check sweep_empty_shard 2 'invalid value for \-\-shard:  \(allowed: K/N' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep3" --shard ''
+check reproduce_empty_studies 2 'invalid value for \-\-studies: empty' -- "$bin" reproduce --out "$tmp/rep0" --studies ''
+check reproduce_twice 2 '4 is listed twice' -- "$bin" reproduce --out "$tmp/rep0" --figures 4,4
 # --output adds an output (as observe.outputs); an unknown one is refused naming the key.
 check run_output 0 '' -- "$bin" run --quiet --out "$tmp/dens" --output density --set powder.grains=60
 [ -s "$tmp/dens/samples.csv" ] && [ -s "$tmp/dens/contacts.csv" ] && grep -q 'outputs = \["contacts", "density"\]' "$tmp/dens/case.toml" &&
     passes=$((passes+1)) || { echo "FAIL run --output density"; fails=$((fails+1)); }
 check run_output_unknown 2 'invalid value for observe.outputs' -- "$bin" run --quiet --out "$tmp/dens2" --output frames
+# Outputs without --out were computed and silently dropped; a NaN second radius ran as "as grain 1".
+check run_output_no_out 2 '\-\-vtk needs \-\-out DIR' -- "$bin" run --quiet --vtk --set powder.grains=60
+check run_inflow_no_out 2 '\-\-write-inflow needs \-\-out DIR' -- "$bin" run --quiet --write-inflow --set powder.grains=60
+check collide_nan_radius 2 'invalid value for \-\-radius2-um: nan \(allowed: 0.5 <= r <= 5000 um\)' -- "$bin" collide --radius2-um nan
 
 # Sweep grids that were accepted and then raced, duplicated rows or failed after every point.
 printf '[grid]\n"powder.radius_um" = [15, 15]\n' >"$tmp/dup.toml"
@@ -212,6 +220,8 @@ printf '#!/bin/sh\necho "args: $*; PYTHONPATH=$PYTHONPATH"\nexit 3\n' >"$tmp/fak
 check plot_passes_status 3 'args: -m dedstream.figures.run .*/wp --out .*/o; PYTHONPATH=/.*python' -- \
     env DEDSTREAM_PYTHON="$tmp/fake_python" "$bin" plot "$tmp/wp" --out "$tmp/o"
 check plot_not_a_run 2 'no summary.json' -- "$bin" plot "$tmp"
+touch "$tmp/a_file"
+check plot_out_is_a_file 2 'invalid value for \-\-out: .*a_file \(cannot make a directory there' -- "$bin" plot "$tmp/wp" --out "$tmp/a_file"
 check plot_no_dir 2 'not a directory' -- "$bin" plot "$tmp/nope"
 
 # --vtk: the ParaView directory, said in the run's report; a frame interval too fine for the run refused first.

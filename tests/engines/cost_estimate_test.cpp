@@ -56,6 +56,55 @@ TEST(CostEstimate, ThePapersCasesAreFeasible) {
     EXPECT_EQ(refusal(reference), "");
 }
 
+// Parallel outlets (0 inclination: the focus at infinity) without dispersion
+// once gave a NaN width of the jets (infinity times tan 0) and a refusal
+// quoting "-nan GB": the jets' way is now bounded by the domain's depth.
+TEST(CostEstimate, ParallelOutletsWithoutDispersionAreEstimatedAndFeasible) {
+    const std::vector<std::vector<std::string>> variants = {{},
+                                                            {"nozzle.preset=annular_example"},
+                                                            {"nozzle.outlets=2"},
+                                                            {"powder.size_distribution=lognormal"},
+                                                            {"run.engine=reference"},
+                                                            {"gas.model=jets"}};
+    for (const auto& sets : variants) {
+        toml::table t;
+        io::apply_override(t, "powder.grains=200");
+        io::apply_override(t, "process.dispersion=0");
+        io::apply_override(t, "nozzle.inclination_deg=0");
+        std::string name;
+        for (const auto& s : sets) {
+            io::apply_override(t, s);
+            name += s + " ";
+        }
+        const model::Case c = io::build_case(t);
+        const CostEstimate e = estimate_cost(c, demand_of_case(c), false);
+        for (const double x : {e.contacts, e.events, e.grain_steps, e.bytes, e.seconds})
+            EXPECT_TRUE(std::isfinite(x) && x >= 0.0) << name << x;
+        EXPECT_LT(e.bytes, 1e9) << name;
+        EXPECT_EQ(refusal(c), "") << name;
+    }
+}
+
+// The Fig. 7 density samples at a tiny interval once grew without bound
+// (5.5 GB in a minute for 10^4 grains at 0.01 us, no estimate): they are
+// estimated now, and refused with the key when they cannot fit.
+TEST(CostEstimate, DensitySamplesAreEstimatedAndRefusedWithTheirKey) {
+    model::Case c = with_grains(10000);
+    c.observe.outputs = {"contacts", "density"};
+    const CostEstimate usual = estimate_cost(c, demand_of_case(c), false);
+    EXPECT_GT(usual.density_samples, 1e5);  // 20 us over ~3 ms: ~100 sampling times of thousands of grains
+    EXPECT_LT(usual.density_samples, 1e8);
+    EXPECT_EQ(refusal(c), "");
+    c.observe.density_interval_s = 0.01 * units::us;
+    const CostEstimate tiny = estimate_cost(c, demand_of_case(c), false);
+    EXPECT_NEAR(tiny.density_samples / usual.density_samples, 2000.0, 20.0);
+    const std::string why = refusal(c);
+    EXPECT_NE(why.find("observe.density_interval_us = 0.01"), std::string::npos) << why;
+    EXPECT_NE(why.find("use a longer observe.density_interval_us"), std::string::npos) << why;
+    c.observe.outputs = {"contacts"};  // not asked for: not counted
+    EXPECT_EQ(estimate_cost(c, demand_of_case(c), false).density_samples, 0.0);
+}
+
 // 2000 grains of 15 um at 4.6e-6 g/min (3000 s) ended in "grain 1691 has left
 // its cell unnoticed": the fast engine's falling frame had lost precision.
 TEST(CostEstimate, InsertionsBeyondTheFastEnginesPrecisionAreRefusedWithTheLimit) {

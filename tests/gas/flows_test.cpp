@@ -213,8 +213,8 @@ TEST(GridFlow, ClearErrorsForBadFiles) {
     EXPECT_NE(
         message("x,y,z,ux,uy,uz\n0,0,0,1,2,3\n1,0,0,1,2,3\n0,1,0,1,2,3\n1,1,0,1,2,3\n0,0,1,1,2,3\n").find("rows for a"),
         std::string::npos);
-    EXPECT_NE(message("x,y,z,ux,uy,uz\n0,0,0,1,2,3\n1,0,0,1,2,3\n3,0,0,1,2,3\n0,1,0,1,2,3\n").find("evenly"),
-              std::string::npos);
+    const std::string uneven = message("x,y,z,ux,uy,uz\n0,0,0,1,2,3\n1,0,0,1,2,3\n3,0,0,1,2,3\n0,1,0,1,2,3\n");
+    EXPECT_NE(uneven.find("not evenly spaced (steps of 1 from 0, then 3 after 1;"), std::string::npos) << uneven;
     try {
         gas::read_field_csv("/nonexistent/field.csv", g);
         FAIL();
@@ -230,6 +230,25 @@ TEST(GridFlow, ClearErrorsForBadFiles) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("does not cover the outlets"), std::string::npos);
+    }
+    // A field that covers them, with speeds no gas nozzle has (velocities written in mm/s, say).
+    const auto fast = (std::filesystem::temp_directory_path() / "fast_field.csv").string();
+    {
+        std::ofstream out(fast);
+        out << "x,y,z,ux,uy,uz\n";
+        for (int k = 0; k < 9; ++k)
+            for (int j = 0; j < 11; ++j)
+                for (int i = 0; i < 11; ++i)
+                    out << (-10 + 2 * i) * 1e-3 << ',' << (-10 + 2 * j) * 1e-3 << ',' << (-1 + 3 * k) * 1e-3 << ",0,0,"
+                        << (i == 5 && j == 5 ? 4500.0 : 4.5) << '\n';
+    }
+    c.gas.field_file = fast;
+    try {
+        gas::flow_of(c);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("a gas speed of 4500 m/s (allowed: at most 1000 m/s"), std::string::npos)
+            << e.what();
     }
 }
 

@@ -521,6 +521,13 @@ TEST(VtkField, ClearErrors) {
     std::ofstream(dir + "/garbage.vtu") << "<VTKFile type=\"UnstructuredGrid\"><Piece NumberOfPoints=\"3\"";
     EXPECT_TRUE(contains(error_of([&] { gas::read_vtk_field(dir + "/garbage.vtu", g); }),
                          {"gas.field_file = \"", "garbage.vtu", "cannot be read", "allowed"}));
+    // The message is the whole report: VTK's logger printed a screenful of its pipeline's errors before it.
+    std::ofstream(dir + "/junk.vtu") << "garbage";
+    testing::internal::CaptureStderr();
+    const std::string junk = error_of([&] { gas::read_vtk_field(dir + "/junk.vtu", g); });
+    const std::string printed = testing::internal::GetCapturedStderr();
+    EXPECT_TRUE(contains(junk, {"junk.vtu", "cannot be read as a VTK dataset", "allowed"})) << junk;
+    EXPECT_EQ(printed, "");
     std::ofstream(dir + "/garbage.vtk") << "# vtk DataFile Version 3.0\nnot a dataset\nASCII\nDATASET WHAT\n";
     EXPECT_TRUE(contains(error_of([&] { gas::read_vtk_field(dir + "/garbage.vtk", g); }),
                          {"gas.field_file = \"", "garbage.vtk", "allowed"}));

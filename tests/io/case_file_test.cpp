@@ -134,6 +134,10 @@ TEST(CaseFile, RejectsInconsistentCombinations) {
                     {"powder.radius_um", "90", "size-dependent", "15 to 75"});
     expect_rejected({"domain.standoffs_mm=[13, 25]"}, {"domain.standoffs_mm", "25", "domain.depth_mm"});
     expect_rejected({"domain.half_width_mm=4"}, {"domain.half_width_mm", "4", "outlets"});
+    // Below the outlet discs (which reach 0.25 mm below z = 0 for the default nozzle) or not at all.
+    expect_rejected({"domain.depth_mm=0.1", "domain.standoffs_mm=[0.1]"},
+                    {"domain.depth_mm", "0.1", "below the outlets", "0.277"});
+    expect_rejected({"domain.standoffs_mm=[0.001, 13]"}, {"domain.standoffs_mm", "0.001", "below the outlets"});
     expect_rejected({"nozzle.outlets=64"}, {"nozzle.outlets", "64", "overlap"});
 }
 

@@ -348,6 +348,14 @@ TEST(ResultsInflowCsv, BadHeaderIsRefused) {
     expect_inflow_refused(file, 15e-6, {file.string() + ":1:", "header"});
 }
 
+// A directory was read as an empty file: "the header must be ...".
+TEST(ResultsInflowCsv, ADirectoryIsRefusedAsOne) {
+    TempDir dir("inflow");
+    const fs::path sub = dir.path / "dir.csv";
+    fs::create_directory(sub);
+    expect_inflow_refused(sub, 15e-6, {"cannot read inflow file", "dir.csv: it is a directory"});
+}
+
 // A row with too few cells names the missing column and its line.
 TEST(ResultsInflowCsv, MissingColumnIsRefused) {
     TempDir dir("inflow");

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "dedstream/core/input_error.hpp"
+
 using namespace dedstream;
 using namespace dedstream::sweep;
 
@@ -147,5 +149,37 @@ TEST(SweepRunner, AnotherSweepsTableIsRemovedAtTheStart) {
     const std::string table = read(dir / "results.csv");
     EXPECT_FALSE(run_sweep(points(), dir, o).interrupted);  // every point is stored: nothing to stop
     EXPECT_EQ(read(dir / "results.csv"), table);
+    std::filesystem::remove_all(dir);
+}
+
+// A point that fails while it runs (here a grain leaving a gas field with
+// gas.outside = "error") said only what failed, not at which point.
+TEST(SweepRunner, APointThatFailsWhileRunningIsNamed) {
+    const auto dir = fresh_dir("runtime_failure");
+    std::filesystem::create_directories(dir);
+    const auto field = dir / "field.csv";
+    {
+        std::ofstream out(field);  // still gas on x, y in [-10, 10] mm and z in [-1, 23] mm: the domain goes to 25 mm
+        out << "x,y,z,ux,uy,uz\n";
+        for (int k = 0; k < 9; ++k)
+            for (int j = 0; j < 11; ++j)
+                for (int i = 0; i < 11; ++i)
+                    out << (-10 + 2 * i) * 1e-3 << ',' << (-10 + 2 * j) * 1e-3 << ',' << (-1 + 3 * k) * 1e-3
+                        << ",0,0,0\n";
+    }
+    const std::string text =
+        "[grid]\n\"gas.outside\" = [\"still\", \"error\"]\n[set]\n\"powder.grains\" = 30\n"
+        "\"gas.model\" = \"field\"\n\"gas.field_file\" = \"" +
+        field.string() + "\"\n\"domain.depth_mm\" = 25\n";
+    SweepOptions options;
+    options.threads = 1;
+    try {
+        run_sweep(expand(parse_sweep_text(text, "sweep.toml", ".", {})), dir / "out", options);
+        FAIL() << "a grain left the field with gas.outside = \"error\"";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("sweep point (gas.outside = error): a grain at"), std::string::npos) << what;
+        EXPECT_NE(what.find("is outside the gas field"), std::string::npos) << what;
+    }
     std::filesystem::remove_all(dir);
 }

@@ -128,12 +128,26 @@ TEST(SweepSpec, RepeatedValuesAndKeysAreRefusedBeforeAnythingRuns) {
                  "grid key powder.radius_um is given twice, at lines");
     expect_error("[grid]\n\"powder.radius_um\" = [15, 25]\n[set]\n\"powder.radius_um\" = 35\n",
                  "powder.radius_um is both a grid key and in [set]");
+    // The size's other spelling is the same key: a point labelled r = 15 um had run r = 20 um.
+    expect_error("[grid]\n\"powder.radius_um\" = [15, 25]\n\"powder.diameter_um\" = [40]\n",
+                 "powder.diameter_um (the same quantity as powder.radius_um)");
+    expect_error("[grid]\n\"powder.radius_um\" = [15, 25]\n[set]\n\"powder.diameter_um\" = 50\n",
+                 "powder.diameter_um (the same quantity as powder.radius_um) is both a grid key and in [set]");
     expect_error("[grid]\n\"domain.standoffs_mm\" = [[13], [20]]\n", "invalid grid key domain.standoffs_mm");
     try {
         expand(parse("[grid]\n\"powder.radius_um\" = [15, 25]\n", {"powder.radius_um=35"}));
         FAIL();
     } catch (const io::CaseError& e) {
         EXPECT_NE(std::string(e.what()).find("invalid --set powder.radius_um=35: powder.radius_um is a grid key"),
+                  std::string::npos)
+            << e.what();
+    }
+    try {
+        expand(parse("[grid]\n\"powder.radius_um\" = [15, 25]\n", {"powder.diameter_um=50"}));
+        FAIL();
+    } catch (const io::CaseError& e) {
+        EXPECT_NE(std::string(e.what()).find(
+                      "powder.diameter_um (the same quantity as powder.radius_um) is a grid key"),
                   std::string::npos)
             << e.what();
     }

@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -18,6 +19,7 @@
 #include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/size_distribution.hpp"
+#include "dedstream/observe/density_sampler.hpp"
 #include "dedstream/observe/events.hpp"
 
 namespace dedstream::engines {
@@ -54,6 +56,8 @@ constexpr double drag_path_bytes_per_grain = 150.0;
 // grain, 8 bytes for each of the caustic's planes, 56 for each stand-off.
 constexpr double kept_point_bytes = 8.0;
 constexpr double kept_crossing_bytes = 56.0;
+// A density sample: its position on the path, and its row of samples.csv.
+constexpr double seconds_per_density_sample = 2e-7;
 // k dt is exact, and k -> k dt monotonic, for integer k up to 2^53; keep a margin.
 constexpr double max_grid_steps = 0x1p50;
 // The fast engine's falling-frame coordinates round off by ~4 ulps of their
@@ -121,7 +125,9 @@ double fast_events_per_grain(const model::Case& c, double crossing_s) {
 // section sigma = pi <(r_i + r_j)^2> over the number distribution). Summed
 // over the other jets and halved (two grains per contact). The jet's width
 // at the focus is its outlet (the gap's radial width) plus the dispersion's
-// spread over the way there; a ring is 360 jets of its radial width.
+// spread over the way there (to the focus, or to the domain's depth when the
+// focus lies beyond it, as for parallel outlets: 0 inclination); a ring is
+// 360 jets of its radial width.
 // Measured against counted runs (the CostEstimate tests): 0.75-1.05 of the
 // contacts from 0.05 to 1.1 contacts per grain (discrete), 0.83 of the ring's
 // 3.2 per grain.
@@ -134,7 +140,7 @@ double expected_contacts(const model::Case& c, double grains) {
     const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
     const double v = inflow::typical_grain_speed_m_s(c);
     const double theta = c.nozzle.inclination_rad;
-    const double path = inflow::focus_depth_m(c.nozzle) / std::max(std::cos(theta), 1e-3);
+    const double path = std::min(inflow::focus_depth_m(c.nozzle), c.domain.depth_m) / std::max(std::cos(theta), 1e-3);
     const bool ring = c.nozzle.kind == model::NozzleKind::annular;
     const double exit_width =
         ring ? (c.nozzle.annulus_outer_m - c.nozzle.annulus_inner_m) * std::cos(theta) : c.nozzle.outlet_diameter_m;
@@ -233,7 +239,15 @@ CostEstimate estimate_cost(const model::Case& c, const RunDemand& d, bool keep_c
         e.seconds = e.grain_steps * seconds_per_reference_grain_step *
                     (c.gas.model != model::GasModel::none ? reference_grain_step_factor_under_drag : 1.0);
     }
-    e.bytes = memory_bytes(c, d, e, keep_contacts);
+    // The Fig. 7 density samples, when asked for: every grain in flight at
+    // every sampling time at most (those in the slice only, in fact), each
+    // held in memory and written as a row of samples.csv.
+    const auto& outputs = c.observe.outputs;
+    if (std::find(outputs.begin(), outputs.end(), "density") != outputs.end()) {
+        e.density_samples = std::floor(e.end_s / c.observe.density_interval_s) * e.grains_in_flight;
+        e.seconds += e.density_samples * seconds_per_density_sample;
+    }
+    e.bytes = memory_bytes(c, d, e, keep_contacts) + e.density_samples * sizeof(observe::DensitySampler::Sample);
     return e;
 }
 
@@ -247,6 +261,10 @@ MachineLimits this_machine() {
 
 void require_feasible(const model::Case& c, const RunDemand& d, const CostEstimate& e, const MachineLimits& m) {
     const bool fast = c.run.engine == model::EngineKind::fast;
+    // A refusal quotes the estimate: one that is not a number is a bug of the estimate, never the user's.
+    for (const double x : {e.end_s, e.grid_steps, e.grains_in_flight, e.contacts, e.events, e.grain_steps,
+                           e.density_samples, e.bytes, e.seconds, e.precision_limit_s})
+        if (std::isnan(x)) throw std::logic_error("cost estimate: not a number for " + d.origin);
     if (!(e.grid_steps <= max_grid_steps))
         throw InputError(fmt::format(
             "cannot run {}: the run spans {:.4g} s of simulated time, {:.4g} steps of dt = {:.4g} s (allowed: at most "
@@ -260,6 +278,14 @@ void require_feasible(const model::Case& c, const RunDemand& d, const CostEstima
             "coordinates, which grow as g t^2 / 2, exceeds a millionth of a grain diameter); use fewer grains, a "
             "higher rate, or run.engine = \"reference\"",
             d.origin, e.end_s, e.precision_limit_s, model::SizeDistribution::of(c.powder).min_radius_m() / units::um));
+    const double density_bytes = e.density_samples * sizeof(observe::DensitySampler::Sample);
+    if (!(e.bytes <= m.memory_bytes) && density_bytes > 0.5 * e.bytes)
+        throw InputError(fmt::format(
+            "cannot run {} with observe.density_interval_us = {:.6g}: its density samples (observe.outputs "
+            "\"density\", up to {:.3g}) need about {} of memory (allowed: at most {}, 80 % of this machine's); use a "
+            "longer observe.density_interval_us or fewer grains",
+            d.origin, c.observe.density_interval_s / units::us, e.density_samples, bytes_text(e.bytes),
+            bytes_text(m.memory_bytes)));
     if (!(e.bytes <= m.memory_bytes))
         throw InputError(fmt::format(
             "cannot run {}: it needs about {} of memory (allowed: at most {}, 80 % of this machine's); use fewer "

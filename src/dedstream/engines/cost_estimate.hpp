@@ -40,6 +40,7 @@ struct CostEstimate {
     double contacts = 0.0;           // from the jets crossing near the focus (cost_estimate.cpp)
     double events = 0.0;             // fast engine
     double grain_steps = 0.0;        // reference engine: every grain, every step; fast: inside contacts
+    double density_samples = 0.0;    // observe.outputs "density": at most every grain in flight at every sampling time
     double bytes = 0.0;              // peak memory
     double seconds = 0.0;            // wall time on one core of the project's machine
     double precision_limit_s = 0.0;  // fast engine: the longest simulated time it resolves

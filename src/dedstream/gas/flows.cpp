@@ -237,11 +237,16 @@ void regular_axis(std::vector<double> values, const std::string& path, char name
     origin = distinct.front();
     spacing = (distinct.back() - distinct.front()) / static_cast<double>(count - 1);
     for (std::size_t i = 0; i < count; ++i)
-        if (std::abs(distinct[i] - (origin + spacing * static_cast<double>(i))) > 1e-6 * spacing)
-            throw InputError(
-                fmt::format("gas.field_file = \"{}\": the {} values are not evenly spaced ({} after {}; "
-                            "allowed: a regular grid)",
-                            path, name, distinct[i], i ? distinct[i - 1] : origin));
+        if (std::abs(distinct[i] - (origin + spacing * static_cast<double>(i))) > 1e-6 * spacing) {
+            // Name the first step that differs from the first one: where the grid goes wrong.
+            std::size_t k = 2;
+            const double first_step = distinct[1] - distinct[0];
+            while (k + 1 < count && std::abs(distinct[k] - distinct[k - 1] - first_step) <= 1e-6 * spacing) ++k;
+            throw InputError(fmt::format(
+                "gas.field_file = \"{}\": the {} values are not evenly spaced (steps of {} from {}, then {} after "
+                "{}; allowed: a regular grid)",
+                path, name, first_step, distinct[0], distinct[k], distinct[k - 1]));
+        }
 }
 
 }  // namespace
@@ -385,6 +390,12 @@ std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c) {
                                     "gas.field_length_unit_m, gas.field_axes, gas.field_origin_mm)",
                                     c.gas.field_file, p.x * 1e3, p.y * 1e3, p.z * 1e3, flow->extent_mm()));
             }
+    // Velocities are read in m/s: a field far beyond any gas nozzle's speeds is most likely in other units.
+    if (!(flow->max_speed_m_s() <= max_field_speed_m_s))
+        throw InputError(
+            fmt::format("gas.field_file = \"{}\": a gas speed of {:.4g} m/s (allowed: at most {:g} m/s; "
+                        "the field's velocities are read in m/s)",
+                        c.gas.field_file, flow->max_speed_m_s(), max_field_speed_m_s));
     return flow;
 }
 

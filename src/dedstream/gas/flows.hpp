@@ -121,6 +121,10 @@ FieldAxes field_axes_of(const model::Gas& gas);
 // directory), read by vtk_field.hpp's read_vtk_field; anything else is a CSV.
 bool is_vtk_field_path(const std::string& path);
 
+// Fields faster than this anywhere are refused (as grains of an inflow.csv
+// faster than 1000 m/s are): no gas of a powder nozzle comes near it, a field
+// written in mm/s does.
+constexpr double max_field_speed_m_s = 1000.0;
 // The case's gas flow; null for gas.model = "none".
 std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c);
 

@@ -16,6 +16,7 @@
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkLogger.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkNew.h>
@@ -92,11 +93,16 @@ std::string vtk_message_text(const std::string& raw) {
 // file when VTK reported an error or `read` returned nothing.
 class QuietRead {
 public:
-    QuietRead() : previous_(vtkOutputWindow::GetInstance()) {
+    QuietRead()
+        : previous_(vtkOutputWindow::GetInstance()), previous_verbosity_(vtkLogger::GetCurrentVerbosityCutoff()) {
         previous_->Register(nullptr);
         vtkOutputWindow::SetInstance(window_);
+        // VTK's logger also prints every error on stderr (the pipeline's executive: a screenful before our
+        // one-line message); the collecting window still gets them.
+        vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     }
     ~QuietRead() {
+        vtkLogger::SetStderrVerbosity(previous_verbosity_);
         vtkOutputWindow::SetInstance(previous_);
         previous_->UnRegister(nullptr);
     }
@@ -117,6 +123,7 @@ public:
 
 private:
     vtkOutputWindow* previous_;
+    vtkLogger::Verbosity previous_verbosity_;
     vtkNew<CollectingOutputWindow> window_;
     vtkNew<CollectingObserver> observer_;
 };

@@ -967,6 +967,26 @@ void check_substrate(const model::Case& c, const ValueOf& value_of) {
             value_of("substrate.standoff_mm"), short_number(lowest_entry / units::mm)));
 }
 
+// The domain's floor and the stand-off planes lie below every grain's entry
+// (the tilted outlet discs reach below z = 0): a grain entering below a plane
+// it is to cross, or below the floor, has no flight to measure.
+template <typename ValueOf>
+void check_below_the_outlets(const model::Case& c, const ValueOf& value_of) {
+    const double lowest_entry =
+        inflow::spawn_height_m(c.nozzle) + 2.0 * model::SizeDistribution::of(c.powder).max_radius_m();
+    if (!(c.domain.depth_m > lowest_entry))
+        throw CaseError(fmt::format(
+            "invalid value for domain.depth_mm: {} (allowed: below the outlets: more than {} mm, where the lowest "
+            "grain enters plus its diameter)",
+            value_of("domain.depth_mm"), short_number(lowest_entry / units::mm)));
+    for (double s : c.domain.standoffs_m)
+        if (!(s > lowest_entry))
+            throw CaseError(fmt::format(
+                "invalid value for domain.standoffs_mm: {} (allowed: each stand-off below the outlets: more than {} "
+                "mm, where the lowest grain enters plus its diameter)",
+                value_of("domain.standoffs_mm"), short_number(lowest_entry / units::mm)));
+}
+
 // The grain size as the user gave it: powder.diameter_um or powder.radius_um.
 struct SizeKey {
     std::string key;
@@ -1061,6 +1081,7 @@ void check_consistency(const model::Case& c, const toml::table& t) {
                 fmt::format("invalid value for domain.standoffs_mm: {} (allowed: each stand-off > 0 and "
                             "<= domain.depth_mm = {})",
                             value_of("domain.standoffs_mm"), short_number(c.domain.depth_m / units::mm)));
+    check_below_the_outlets(c, value_of);
     if (!annular && c.nozzle.outlets > 1) {
         const double spacing = 2.0 * c.nozzle.radial_offset_m * std::sin(pi / c.nozzle.outlets);
         if (spacing < c.nozzle.outlet_diameter_m)

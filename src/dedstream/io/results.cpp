@@ -375,6 +375,15 @@ std::vector<inflow::InflowGrain> read_inflow_csv(const std::filesystem::path& pa
     const double case_radius_m = c.powder.radius_m;
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     const int outlets = inflow::outlet_count(c.nozzle);
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (!ec && std::filesystem::is_directory(status))
+        throw CaseError(
+            fmt::format("cannot read inflow file {}: it is a directory (allowed: a regular file)", path.string()));
+    if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw CaseError(fmt::format(
+            "cannot read inflow file {}: not a regular file (a FIFO, device or socket; allowed: a regular file)",
+            path.string()));
     std::ifstream f(path);
     if (!f) throw CaseError(fmt::format("cannot read inflow file {}: no such file", path.string()));
     const std::vector<std::string> columns = {"grain", "time_s", "outlet", "x_m",    "y_m",

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/core/input_error.hpp"
 #include "dedstream/core/parallel.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/io/results.hpp"
@@ -111,6 +112,9 @@ PointResult run_point(PointStore& store, const SweepPoint& p, const SweepOptions
         store.store(p, point_record(p, run_case(p.case_, o)));
         if (options.after_point) options.after_point(p);
         return PointResult::computed;
+    } catch (const InputError& e) {  // found while running (a grain outside a field): which point it was
+        store.release(p);
+        throw InputError(fmt::format("sweep point ({}): {}", point_label(p), e.what()));
     } catch (...) {
         store.release(p);
         throw;

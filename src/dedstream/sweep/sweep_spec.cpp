@@ -47,6 +47,20 @@ void flatten(const toml::table& t, const std::string& prefix,
     }
 }
 
+// Two spellings of one quantity (a case file's later one replaces the
+// other): a grid over one and a [set] of the other ran points whose
+// results.csv column named a size they did not have.
+std::string quantity_of(const std::string& key) {
+    if (key == "powder.diameter_um") return "powder.radius_um";
+    if (key == "powder.psd_table") return "powder.psd_file";
+    return key;
+}
+bool same_quantity(const std::string& a, const std::string& b) { return quantity_of(a) == quantity_of(b); }
+// "powder.radius_um" or, for another spelling, "powder.diameter_um (the same quantity as powder.radius_um)".
+std::string as_given(const std::string& key, const std::string& other) {
+    return key == other ? key : fmt::format("{} (the same quantity as {})", other, key);
+}
+
 // A grid key given twice ("powder.radius_um" and [grid.powder] radius_um) made
 // two columns of one axis; one also in [set] or --set was silently replaced.
 void refuse_second_mention(const std::string& key, const toml::node* value,
@@ -54,23 +68,23 @@ void refuse_second_mention(const std::string& key, const toml::node* value,
                            const std::vector<std::pair<std::string, const toml::node*>>& fixed,
                            const std::vector<std::string>& sets, std::string_view source) {
     for (const auto& [other, node] : grid)
-        if (other == key && node != value)
+        if (same_quantity(other, key) && node != value)
             throw CaseError(
                 fmt::format("{}: grid key {} is given twice, at lines {} and {} (allowed: each key once, "
                             "as \"section.key\" or in [grid.section])",
-                            source, key, value->source().begin.line, node->source().begin.line));
+                            source, as_given(key, other), value->source().begin.line, node->source().begin.line));
     for (const auto& [other, node] : fixed)
-        if (other == key)
+        if (same_quantity(other, key))
             throw CaseError(fmt::format("{}: {} is both a grid key and in [set] (line {}) (allowed: one or the other)",
-                                        source, key, node->source().begin.line));
+                                        source, as_given(key, other), node->source().begin.line));
     for (const auto& s : sets) {
         std::string set_key = s.substr(0, s.find('='));
         while (!set_key.empty() && std::isspace(static_cast<unsigned char>(set_key.back()))) set_key.pop_back();
-        if (set_key == key)
+        if (same_quantity(set_key, key))
             throw CaseError(
                 fmt::format("invalid --set {}: {} is a grid key of {} (allowed: keys the grid does not "
                             "vary)",
-                            io::clipped(s), key, source));
+                            io::clipped(s), as_given(key, set_key), source));
     }
 }
 
@@ -124,8 +138,9 @@ void check_axes(const std::vector<GridAxis>& axes) {
                 "table has one column per stand-off, so every point must share them: set "
                 "domain.standoffs_mm in [set] or the base case)");
         for (std::size_t b = 0; b < a; ++b)
-            if (axes[b].key == axis.key)
-                throw CaseError(fmt::format("grid key {} is given twice (allowed: each key once)", axis.key));
+            if (same_quantity(axes[b].key, axis.key))
+                throw CaseError(fmt::format("grid key {} is given twice (allowed: each key once)",
+                                            as_given(axes[b].key, axis.key)));
         std::vector<std::string> seen;
         for (const toml::node& v : axis.values) {
             const std::string text = value_text(v);
@@ -155,6 +170,12 @@ std::size_t grid_size(const std::vector<GridAxis>& axes) {
 }
 
 }  // namespace
+
+std::string point_label(const SweepPoint& p) {
+    std::string where;
+    for (const auto& [k, v] : p.values) where += (where.empty() ? "" : ", ") + k + " = " + v;
+    return where;
+}
 
 std::string value_text(const toml::node& value) {
     if (auto s = value.as_string()) return s->get();
@@ -215,9 +236,7 @@ std::vector<SweepPoint> expand(const SweepSpec& spec) {
             const engines::RunDemand demand = engines::demand_of_case(p.case_);
             engines::require_feasible(p.case_, demand, engines::estimate_cost(p.case_, demand, false), machine);
         } catch (const InputError& e) {
-            std::string where;
-            for (const auto& [k, v] : p.values) where += (where.empty() ? "" : ", ") + k + " = " + v;
-            throw CaseError(fmt::format("sweep point ({}): {}", where, e.what()));
+            throw CaseError(fmt::format("sweep point ({}): {}", point_label(p), e.what()));
         }
         if (!seed_on_grid) p.case_.run.seed = derive_seed(base.run.seed, p.values);
         identify(p);

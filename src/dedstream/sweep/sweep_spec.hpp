@@ -38,6 +38,8 @@ struct SweepPoint {
     std::string case_toml;  // the complete case, every key explicit: identifies the point
     std::string id;         // 16 hex digits, a hash of case_toml
 };
+// "key = value, key = value": the point in messages.
+std::string point_label(const SweepPoint& p);
 
 // Reads a sweep file; `sets` are command-line --set overrides (after [set]).
 SweepSpec read_sweep_file(const std::filesystem::path& path, const std::vector<std::string>& sets);
