@@ -134,6 +134,9 @@ TEST(CaseFile, RejectsInconsistentCombinations) {
                     {"powder.radius_um", "90", "size-dependent", "15 to 75"});
     expect_rejected({"domain.standoffs_mm=[13, 25]"}, {"domain.standoffs_mm", "25", "domain.depth_mm"});
     expect_rejected({"domain.half_width_mm=4"}, {"domain.half_width_mm", "4", "outlets"});
+    // A NUL inside a string: the message was cut there, a file name opened the part before it.
+    expect_rejected({"powder.material=\"inconel718\\u0000\""}, {"powder.material", "\\x00", "a NUL character"});
+    expect_rejected({"gas.field_file=\"field.csv\\u0000junk\""}, {"gas.field_file", "\\x00junk", "a NUL character"});
     // Below the outlet discs (which reach 0.25 mm below z = 0 for the default nozzle) or not at all.
     expect_rejected({"domain.depth_mm=0.1", "domain.standoffs_mm=[0.1]"},
                     {"domain.depth_mm", "0.1", "below the outlets", "0.277"});
@@ -332,6 +335,11 @@ TEST(CaseFile, PsdFileIsReadIntoTheTable) {
     EXPECT_DOUBLE_EQ(c.powder.psd_diameters_m[1], 25e-6);
     EXPECT_NE(case_to_toml(c).find("psd_table = [[15, 0], [25, 40], [45, 100]]"), std::string::npos);
     expect_rejected({"powder.psd_file=\"" + (dir / "bad.csv").string() + "\""}, {"powder.psd_file", ":3:", "25,x"});
+    {
+        std::ofstream f(dir / "hex.csv");  // strtod read 0x10 as 16
+        f << "diameter_um,cumulative_volume_percent\n15,0\n0x10,40\n45,100\n";
+    }
+    expect_rejected({"powder.psd_file=\"" + (dir / "hex.csv").string() + "\""}, {"powder.psd_file", ":3:", "0x10,40"});
     std::filesystem::remove_all(dir);
 }
 

@@ -96,6 +96,11 @@ TEST(TomlInput, FilesThatAreNotRegularAreNamedForWhatTheyAre) {
     ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
     EXPECT_NE(message_of([&] { read_case_file(fifo); }).find("not a regular file"), std::string::npos);
     EXPECT_NE(message_of([&] { read_case_file(dir / "nope.toml"); }).find("no such file"), std::string::npos);
+    // An empty name ("powder.psd_file = \"\"") read as "cannot read powder.psd_file : no such file".
+    EXPECT_NE(message_of([] {
+                  read_input_file("", "powder.psd_file");
+              }).find("cannot read powder.psd_file \"\": no file named"),
+              std::string::npos);
     std::filesystem::remove_all(dir);
     std::filesystem::remove(fifo);
 }
@@ -114,4 +119,5 @@ TEST(TomlInput, AnUnreadableFileSaysPermissionDenied) {
 TEST(TomlInput, ClippedKeepsShortTextAndSaysHowLongTheRestWas) {
     EXPECT_EQ(clipped("short"), "short");
     EXPECT_EQ(clipped(std::string(100, 'z'), 10), "zzzzzzzzzz... (100 characters)");
+    EXPECT_EQ(clipped(std::string("a\0b\n", 4)), "a\\x00b\\x0a");  // a NUL would end the message
 }

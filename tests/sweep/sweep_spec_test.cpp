@@ -128,6 +128,8 @@ TEST(SweepSpec, RepeatedValuesAndKeysAreRefusedBeforeAnythingRuns) {
                  "grid key powder.radius_um is given twice, at lines");
     expect_error("[grid]\n\"powder.radius_um\" = [15, 25]\n[set]\n\"powder.radius_um\" = 35\n",
                  "powder.radius_um is both a grid key and in [set]");
+    expect_error("base = \"\"\n[grid]\n\"powder.radius_um\" = [15]\n",
+                 "invalid value for base: \"\" (allowed: the path");
     // The size's other spelling is the same key: a point labelled r = 15 um had run r = 20 um.
     expect_error("[grid]\n\"powder.radius_um\" = [15, 25]\n\"powder.diameter_um\" = [40]\n",
                  "powder.diameter_um (the same quantity as powder.radius_um)");

@@ -81,7 +81,13 @@ bool as_bool(std::string_view key, const toml::node& v, std::string_view allowed
 }
 
 std::string as_string(std::string_view key, const toml::node& v, std::string_view allowed) {
-    if (auto s = v.as_string()) return s->get();
+    if (auto s = v.as_string()) {
+        // A file name with a NUL opened the name before it; a name of a material matched nothing, unsaid.
+        if (s->get().find('\0') != std::string::npos)
+            throw CaseError(fmt::format("invalid value for {}: {} (a NUL character inside it; allowed: {})", key,
+                                        clipped(show(v), 200), allowed));
+        return s->get();
+    }
     reject(key, v, allowed);
 }
 
@@ -245,9 +251,10 @@ void read_psd_file(model::Case& c, const std::string& path, std::string_view key
         char* end = nullptr;
         const std::string a = line.substr(0, comma), b = comma == std::string::npos ? "" : line.substr(comma + 1);
         const double d = std::strtod(a.c_str(), &end);
-        const bool a_ok = !a.empty() && end == a.c_str() + a.size();
+        // Decimal numbers only: strtod also reads hexadecimal (0x10 would be 16 um).
+        const bool a_ok = !a.empty() && end == a.c_str() + a.size() && a.find_first_of("xX") == std::string::npos;
         const double p = std::strtod(b.c_str(), &end);
-        const bool b_ok = !b.empty() && end == b.c_str() + b.size();
+        const bool b_ok = !b.empty() && end == b.c_str() + b.size() && b.find_first_of("xX") == std::string::npos;
         if (comma == std::string::npos || !a_ok || !b_ok || !std::isfinite(d) || !std::isfinite(p))
             throw CaseError(
                 fmt::format("invalid value for {}: {}:{}: \"{}\" (allowed: two numbers, "

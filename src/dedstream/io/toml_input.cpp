@@ -108,8 +108,20 @@ private:
 std::size_t toml_nesting_depth(std::string_view text) { return DepthScan{}.run(text); }
 
 std::string clipped(std::string_view text, std::size_t limit) {
-    if (text.size() <= limit) return std::string(text);
-    return fmt::format("{}... ({} characters)", text.substr(0, limit), text.size());
+    // Control characters are shown escaped: a NUL would end the message where it stands.
+    auto escaped = [](std::string_view t) {
+        std::string out;
+        for (const char c : t) {
+            const auto u = static_cast<unsigned char>(c);
+            if (u < 0x20 || u == 0x7f)
+                out += fmt::format("\\x{:02x}", u);
+            else
+                out += c;
+        }
+        return out;
+    };
+    if (text.size() <= limit) return escaped(text);
+    return fmt::format("{}... ({} characters)", escaped(text.substr(0, limit)), text.size());
 }
 
 toml::table parse_bounded_toml(std::string_view text, std::string_view source, std::string_view what) {
@@ -135,6 +147,7 @@ std::string read_input_file(const std::filesystem::path& path, std::string_view 
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     const std::string name = path.string();
+    if (name.empty()) throw CaseError(fmt::format("cannot read {} \"\": no file named (allowed: a file's path)", what));
     if (ec || !std::filesystem::exists(status))
         throw CaseError(fmt::format("cannot read {} {}: no such file", what, name));
     if (std::filesystem::is_directory(status))

@@ -98,7 +98,11 @@ SweepSpec build_spec(const toml::table& file, std::string_view source, const std
     SweepSpec spec;
     if (const toml::node* b = file.get("base")) {
         const auto* path = b->as_string();
-        if (!path) throw CaseError(fmt::format("{}: invalid value for base (allowed: a path to a case file)", source));
+        if (!path || path->get().empty())
+            throw CaseError(
+                fmt::format("{}: invalid value for base: {} (allowed: the path of a case file, relative to "
+                            "the sweep file's directory; no base for the built-in default case)",
+                            source, path ? "\"\"" : "not a string"));
         std::filesystem::path p(path->get());
         if (p.is_relative()) p = base_dir / p;
         spec.base = io::read_case_file(p);
