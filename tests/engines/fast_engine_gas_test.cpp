@@ -271,13 +271,16 @@ TEST(FastEngineGas, ContactFreeGrainsFollowTheReferenceEnginesPath) {
 }
 
 // A dense stream in the jets: the collided fractions of both engines agree
-// within SPEC §9's tolerance and grain by grain (paired_runs.hpp), and the
-// work plane's d86 and mean axial velocity within three combined standard errors.
+// within SPEC §9's tolerance and grain by grain (paired_runs.hpp), and every
+// work-plane measure within three paired standard errors (the same inflow:
+// only the grains whose crossings differ count).
 TEST(FastEngineGas, StreamInTheJetsAgreesWithTheReferenceEngine) {
     model::Case c = gas_case(model::GasModel::jets, 400, model::EngineKind::reference);
     c.process.carrier_gas_m3_s = 2 * units::litre_per_min;
     RunOptions o;
     o.keep_contacts = false;
+    o.keep_influence = true;
+    o.keep_crossings = true;
     const test_support::EngineRuns runs(c, o);
     const RunResult &ref = runs.reference, &fast = runs.fast;
     ASSERT_EQ(ref.standoffs.size(), fast.standoffs.size());
@@ -287,13 +290,26 @@ TEST(FastEngineGas, StreamInTheJetsAgreesWithTheReferenceEngine) {
         EXPECT_GT(ref.standoffs[s].fraction, 0.02);
         EXPECT_LT(std::abs(fast.standoffs[s].fraction - ref.standoffs[s].fraction), 3 * se + 0.01)
             << "ref " << ref.standoffs[s].fraction << " fast " << fast.standoffs[s].fraction;
-        const observe::WorkPlaneMeasures& a = ref.stream.work_plane[s].measures;
-        const observe::WorkPlaneMeasures& b = fast.stream.work_plane[s].measures;
-        EXPECT_LT(std::abs(a.value.d86_m - b.value.d86_m),
-                  3 * std::hypot(a.standard_error.d86_m, b.standard_error.d86_m))
-            << "d86 ref " << a.value.d86_m << " fast " << b.value.d86_m;
-        EXPECT_LT(std::abs(a.value.axial_velocity_m_s - b.value.axial_velocity_m_s),
-                  3 * std::hypot(a.standard_error.axial_velocity_m_s, b.standard_error.axial_velocity_m_s));
+        // The grains no contact touched cross at the same points in both
+        // engines (measured: exactly), but their distances from the centroid,
+        // which the collided grains shift, move with it: d86, one grain's
+        // distance from it, by up to twice the shift (1.2e-7 m here at the
+        // first plane, where d86 moves 2.4e-7 m), which the paired error,
+        // counting the collided grains' own crossings only, leaves out.
+        std::map<std::int64_t, Vec3> untouched;
+        for (const observe::Crossing& x : ref.stream.crossings[s])
+            if (x.contacts_before == 0) untouched[x.grain] = x.position;
+        double apart = 0.0;
+        for (const observe::Crossing& x : fast.stream.crossings[s])
+            if (auto it = untouched.find(x.grain); x.contacts_before == 0 && it != untouched.end())
+                apart = std::max(apart, norm(x.position - it->second));
+        EXPECT_EQ(apart, 0.0);
+        const observe::WorkPlaneMeasures &a = ref.stream.work_plane[s].measures,
+                                         &b = fast.stream.work_plane[s].measures;
+        const double centroid_shift =
+            std::hypot(a.value.centroid_x_m - b.value.centroid_x_m, a.value.centroid_y_m - b.value.centroid_y_m);
+        test_support::expect_paired_work_plane_agreement(a, b, "jets, stand-off " + std::to_string(s),
+                                                         2.0 * centroid_shift);
     }
 }
 

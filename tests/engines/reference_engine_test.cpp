@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/io/case_file.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/observe/measurements.hpp"
 #include "dedstream/simulation.hpp"
@@ -45,16 +47,31 @@ TEST(ReferenceEngine, EveryGrainEntersAndLeaves) {
     EXPECT_GT(r.contacts, 10);
 }
 
+// A grain whose place on the outlet a grain in flight has taken (one knocked
+// off its inflow path by a contact at the outlet: the inflow keeps new grains
+// clear of the paths it drew only) is placed again, in both engines. Large
+// grains, fed as fast as the case allows onto small outlets, with strong
+// dispersion so that they meet right after entering: some must be redrawn.
 TEST(ReferenceEngine, InsertionNeverCreatesAContact) {
-    EntryTimes times;
-    RunOptions o;
-    o.observers.push_back(&times);
-    const RunResult r = run_case(dense_case(), o);
-    ASSERT_GT(r.contact_log.size(), 0u);
-    for (const auto& c : r.contact_log) {
-        // A grain inserted overlapping another would "touch" before it existed.
-        EXPECT_GT(c.onset_time_s, times.entered.at(c.grain_i));
-        EXPECT_GT(c.onset_time_s, times.entered.at(c.grain_j));
+    for (const char* engine : {"reference", "fast"}) {
+        toml::table t;
+        for (const std::string& set :
+             std::vector<std::string>{"powder.radius_um=40", "nozzle.outlet_diameter_mm=0.5",
+                                      "process.deposition_rate_g_min=1000", "process.carrier_gas_l_min=2",
+                                      "process.dispersion=10", "powder.grains=600",
+                                      std::string("run.engine=") + engine})
+            io::apply_override(t, set);
+        EntryTimes times;
+        RunOptions o;
+        o.observers.push_back(&times);
+        const RunResult r = run_case(io::build_case(t), o);
+        EXPECT_GT(r.stats.insertion_redraws, 0) << engine;
+        ASSERT_GT(r.contact_log.size(), 0u);
+        for (const auto& c : r.contact_log) {
+            // A grain inserted overlapping another would "touch" before it existed.
+            EXPECT_GT(c.onset_time_s, times.entered.at(c.grain_i)) << engine;
+            EXPECT_GT(c.onset_time_s, times.entered.at(c.grain_j)) << engine;
+        }
     }
 }
 

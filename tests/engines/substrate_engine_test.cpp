@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
@@ -61,6 +62,21 @@ RunResult run_listed(model::Case c, const std::vector<inflow::InflowGrain>& grai
 }
 
 const std::vector<double> positions_mm = {0.0, 0.1, -0.2, 0.3, 0.45, -0.55, 0.7, 1.0, -1.5, 2.0};
+
+// What the work piece did to each grain, from its impacts.
+struct GrainOutcome {
+    bool caught = false, landed = false, rebounded = false;  // rebounded: at least once
+};
+std::vector<GrainOutcome> wall_outcomes(const ImpactLog& log, std::int64_t grains) {
+    std::vector<GrainOutcome> out(static_cast<std::size_t>(grains));
+    for (const auto& w : log.impacts) {
+        GrainOutcome& o = out.at(static_cast<std::size_t>(w.grain));
+        o.caught |= w.outcome == observe::WallOutcome::caught;
+        o.landed |= w.outcome == observe::WallOutcome::landed;
+        o.rebounded |= w.outcome == observe::WallOutcome::rebounded;
+    }
+    return out;
+}
 
 }  // namespace
 
@@ -261,9 +277,25 @@ TEST(Substrate, FastEngineAgreesWithTheReferenceEngineOnAReboundingSubstrate) {
     };
     for (std::size_t s = 0; s < ref.standoffs.size(); ++s)
         agree(ref.standoffs[s].fraction, fast.standoffs[s].fraction, "collided fraction");
-    agree(ref.substrate->caught_mass_fraction, fast.substrate->caught_mass_fraction, "caught");
-    agree(ref.substrate->landed_mass_fraction, fast.substrate->landed_mass_fraction, "landed");
-    agree(ref.substrate->rebounded_mass_fraction, fast.substrate->rebounded_mass_fraction, "rebounded");
+    // The wall's outcomes grain by grain too: the same inflow, so only the
+    // grains whose outcome the engines' contacts changed count. (One size of
+    // grain: the mass fractions are the grains'.)
+    const std::array<std::vector<GrainOutcome>, 2> outcomes = {wall_outcomes(logs[0], 600),
+                                                               wall_outcomes(logs[1], 600)};
+    for (const auto& [member, fraction, what] :
+         {std::tuple{&GrainOutcome::caught, &observe::SubstrateReport::caught_mass_fraction, "caught"},
+          std::tuple{&GrainOutcome::landed, &observe::SubstrateReport::landed_mass_fraction, "landed"},
+          std::tuple{&GrainOutcome::rebounded, &observe::SubstrateReport::rebounded_mass_fraction, "rebounded"}}) {
+        const auto in = [&](std::size_t run) {
+            return [&, run](std::int64_t g) { return outcomes[run][static_cast<std::size_t>(g)].*member; };
+        };
+        const auto p = test_support::paired_fraction_difference(600, in(0), in(1));
+        const double in_ref = (*ref.substrate).*fraction, in_fast = (*fast.substrate).*fraction;
+        EXPECT_NEAR(in_fast - in_ref, p.difference, 1e-12) << what;
+        EXPECT_LE(std::abs(p.difference), 3.0 * p.standard_error)
+            << what << ": ref " << in_ref << " fast " << in_fast << " (" << p.a_only
+            << " grains in the reference engine only, " << p.b_only << " in the fast engine only)";
+    }
     agree(static_cast<double>(ref.substrate->rebounded_contacts) / G,
           static_cast<double>(fast.substrate->rebounded_contacts) / G, "contacts of rebounded grains per grain");
     EXPECT_GT(ref.substrate->rebounded_grains, 100);

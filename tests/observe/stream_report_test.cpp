@@ -10,6 +10,7 @@
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/simulation.hpp"
+#include "engines/paired_runs.hpp"
 
 using namespace dedstream;
 using namespace dedstream::observe;
@@ -135,31 +136,26 @@ TEST(StreamReport, WithoutContactsGrainsPassThroughEachOther) {
     }
 }
 
-// Both engines give the same work plane on a stream with contacts (within
-// the measures' errors: after many contacts the runs differ grain by grain).
+// Both engines give the same work plane on a stream with contacts. Both run
+// the same inflow, so the measures are compared as paired differences over
+// the grains (engines/paired_runs.hpp): only the grains whose crossings the
+// engines' contacts made differ count, not the sampling error of the whole
+// stream (at 400 grains that would allow a d86 gap 1000 times the actual).
 TEST(StreamReport, FastAndReferenceEnginesAgreeOnTheWorkPlane) {
     RunResult r[2];
+    RunOptions o;
+    o.keep_influence = true;
     int i = 0;
     for (auto engine : {"fast", "reference"})
         r[i++] =
-            run_case(with({"powder.grains=400", "process.carrier_gas_l_min=2", std::string("run.engine=") + engine}));
+            run_case(with({"powder.grains=400", "process.carrier_gas_l_min=2", std::string("run.engine=") + engine}),
+                     o);
     ASSERT_GT(r[0].contacts, 50);
     for (std::size_t k = 0; k < 2; ++k) {
         const auto& a = r[0].stream.work_plane[k].measures;
         const auto& b = r[1].stream.work_plane[k].measures;
-        auto agree = [&](double x, double y, double ex, double ey, const char* what) {
-            EXPECT_LE(std::abs(x - y), 3 * std::hypot(ex, ey) + 1e-12) << what << " at plane " << k;
-        };
-        agree(a.value.d86_m, b.value.d86_m, a.standard_error.d86_m, b.standard_error.d86_m, "d86");
-        agree(a.value.d4sigma_m, b.value.d4sigma_m, a.standard_error.d4sigma_m, b.standard_error.d4sigma_m, "d4sigma");
-        agree(a.value.gauss_1e2_m, b.value.gauss_1e2_m, a.standard_error.gauss_1e2_m, b.standard_error.gauss_1e2_m,
-              "gauss");
-        agree(a.value.centroid_x_m, b.value.centroid_x_m, a.standard_error.centroid_x_m, b.standard_error.centroid_x_m,
-              "centroid x");
-        for (std::size_t d = 0; d < a.value.catchment.size(); ++d)
-            agree(a.value.catchment[d], b.value.catchment[d], a.standard_error.catchment[d],
-                  b.standard_error.catchment[d], "catchment");
-        EXPECT_EQ(a.value.mass_fraction, b.value.mass_fraction);
+        test_support::expect_paired_work_plane_agreement(a, b, "plane " + std::to_string(k));
+        EXPECT_EQ(a.value.mass_fraction, b.value.mass_fraction);  // every grain crosses in both: 1 and 1
     }
     // The caustic too (no errors reported: within 5 %).
     ASSERT_EQ(r[0].stream.caustic.d86_m.size(), r[1].stream.caustic.d86_m.size());

@@ -29,13 +29,16 @@ struct Synthetic {
 };
 
 // n grains; each crosses with probability `p_cross` at a 2-D Gaussian point
-// about (x0, y0) of per-axis spread sigma; masses vary by `mass_spread`.
+// about (x0, y0) of per-axis spread sigma; masses vary by `mass_spread`
+// (uniformly, by that fraction), and as the cube of a diameter uniform in
+// [smallest_diameter, 1] (of the largest) when that is below 1.
 Synthetic gaussian_sample(std::size_t n, std::uint64_t seed, double p_cross = 1.0, double x0 = 0.0, double y0 = 0.0,
-                          double mass_spread = 0.0) {
+                          double mass_spread = 0.0, double smallest_diameter = 1.0) {
     RandomGenerator rng(seed, RandomStream::grain_placement);
     Synthetic s;
     for (std::size_t i = 0; i < n; ++i) {
-        const double m = grain_mass * (1.0 + mass_spread * (rng.uniform() - 0.5));
+        double m = grain_mass * (1.0 + mass_spread * (rng.uniform() - 0.5));
+        if (smallest_diameter < 1.0) m *= std::pow(smallest_diameter + (1.0 - smallest_diameter) * rng.uniform(), 3);
         s.sample.push_back({static_cast<std::int64_t>(i), m});
         const double x = x0 + sigma * normal(rng), y = y0 + sigma * normal(rng);
         // Velocities: axial about 9 m/s, radial (about the axis) about 0.3 m/s outwards, tangential noise.
@@ -133,10 +136,14 @@ TEST(WorkPlane, TheGaussianFitRecoversExactBinAverages) {
 }
 
 // The delta-method standard errors match the spread of the measures over
-// independent samples (Monte Carlo, 300 samples of 2000 grains, 70 % crossing,
-// uneven masses): every measure within 20 %.
+// independent samples (Monte Carlo, 1000 samples of 2000 grains, 70 %
+// crossing): every measure within 10 % (the spread's own error is about 3 %;
+// measured: within 5.5 %, the Gaussian fit's width the farthest). The masses
+// are a powder's, the cube of a diameter uniform in 5..45 um (coefficient of
+// variation 1.02), so that errors which ignored the weights would be 30 %
+// too small.
 TEST(WorkPlane, StandardErrorsMatchTheSpreadOverRepeatedSamples) {
-    constexpr int repeats = 300;
+    constexpr int repeats = 1000;
     std::vector<std::vector<double>> values, errors;
     auto flat = [](const PlaneValues& v) {
         std::vector<double> f = {v.mass_fraction, v.centroid_x_m, v.centroid_y_m,      v.d4sigma_m,
@@ -147,7 +154,7 @@ TEST(WorkPlane, StandardErrorsMatchTheSpreadOverRepeatedSamples) {
         return f;
     };
     for (int r = 0; r < repeats; ++r) {
-        const Synthetic s = gaussian_sample(2000, 100 + r, 0.7, 0.2e-3, -0.1e-3, 0.5);
+        const Synthetic s = gaussian_sample(2000, 100 + r, 0.7, 0.2e-3, -0.1e-3, 0.0, 5.0 / 45.0);
         const WorkPlaneMeasures m = measure_work_plane(s.crossings, s.sample, settings());
         values.push_back(flat(m.value));
         errors.push_back(flat(m.standard_error));
@@ -162,7 +169,7 @@ TEST(WorkPlane, StandardErrorsMatchTheSpreadOverRepeatedSamples) {
             e.push_back(errors[r][k]);
         }
         const double spread = stddev(v), reported = mean(e);
-        EXPECT_NEAR(reported / spread, 1.0, 0.2) << names[k] << ": reported " << reported << ", spread " << spread;
+        EXPECT_NEAR(reported / spread, 1.0, 0.1) << names[k] << ": reported " << reported << ", spread " << spread;
     }
 }
 
