@@ -286,8 +286,9 @@ TEST(Substrate, FastEngineAgreesWithTheReferenceEngineOnAReboundingSubstrate) {
          {std::tuple{&GrainOutcome::caught, &observe::SubstrateReport::caught_mass_fraction, "caught"},
           std::tuple{&GrainOutcome::landed, &observe::SubstrateReport::landed_mass_fraction, "landed"},
           std::tuple{&GrainOutcome::rebounded, &observe::SubstrateReport::rebounded_mass_fraction, "rebounded"}}) {
+        const auto outcome = member;  // a structured binding cannot be captured before C++20 in clang 14
         const auto in = [&](std::size_t run) {
-            return [&, run](std::int64_t g) { return outcomes[run][static_cast<std::size_t>(g)].*member; };
+            return [&, run](std::int64_t g) { return outcomes[run][static_cast<std::size_t>(g)].*outcome; };
         };
         const auto p = test_support::paired_fraction_difference(600, in(0), in(1));
         const double in_ref = (*ref.substrate).*fraction, in_fast = (*fast.substrate).*fraction;
