@@ -26,6 +26,19 @@ model::Case with_grains(std::int64_t grains, double rate_g_min = 50.0, double ra
     return c;
 }
 
+// A case from --set overrides: the common ones, then a variant's.
+model::Case case_with(const std::vector<std::string>& common, const std::vector<std::string>& variant) {
+    toml::table t;
+    for (const auto& s : common) io::apply_override(t, s);
+    for (const auto& s : variant) io::apply_override(t, s);
+    return io::build_case(t);
+}
+std::string joined(const std::vector<std::string>& sets) {
+    std::string name;
+    for (const auto& s : sets) name += s + " ";
+    return name;
+}
+
 // The message of require_feasible, or "" when the run is feasible.
 std::string refusal(const model::Case& c, MachineLimits m = this_machine()) {
     const RunDemand d = demand_of_case(c);
@@ -67,16 +80,9 @@ TEST(CostEstimate, ParallelOutletsWithoutDispersionAreEstimatedAndFeasible) {
                                                             {"run.engine=reference"},
                                                             {"gas.model=jets"}};
     for (const auto& sets : variants) {
-        toml::table t;
-        io::apply_override(t, "powder.grains=200");
-        io::apply_override(t, "process.dispersion=0");
-        io::apply_override(t, "nozzle.inclination_deg=0");
-        std::string name;
-        for (const auto& s : sets) {
-            io::apply_override(t, s);
-            name += s + " ";
-        }
-        const model::Case c = io::build_case(t);
+        const std::string name = joined(sets);
+        const model::Case c =
+            case_with({"powder.grains=200", "process.dispersion=0", "nozzle.inclination_deg=0"}, sets);
         const CostEstimate e = estimate_cost(c, demand_of_case(c), false);
         for (const double x : {e.contacts, e.events, e.grain_steps, e.bytes, e.seconds})
             EXPECT_TRUE(std::isfinite(x) && x >= 0.0) << name << x;
@@ -194,14 +200,8 @@ TEST(CostEstimate, ContactWorkIsEstimatedWithinAFactorOfTwo) {
                                                             {"powder.radius_um=45", "process.deposition_rate_g_min=20"},
                                                             {"nozzle.preset=annular_example"}};
     for (const auto& sets : variants) {
-        toml::table t;
-        io::apply_override(t, "powder.grains=4000");
-        std::string name;
-        for (const auto& s : sets) {
-            io::apply_override(t, s);
-            name += s + " ";
-        }
-        const model::Case c = io::build_case(t);
+        const std::string name = joined(sets);
+        const model::Case c = case_with({"powder.grains=4000"}, sets);
         const CostEstimate e = estimate_cost(c, demand_of_case(c), false);
         RunOptions o;
         o.keep_contacts = false;
