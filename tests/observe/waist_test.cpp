@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -125,4 +126,46 @@ TEST(Waist, TheResamplesAreTheSameWhateverIsAskedOfThem) {
     }
     // Unit weights give the plane's own d86 (the 87th of 100 radii: 86.5 % of the mass).
     EXPECT_NE(a[0][0], a[1][0]) << "resamples differ";
+}
+
+// The resamples' fast path (weights as thresholds on the draws' integers, four resamples summed side by side as
+// vectors, a strided search) against the plain computation it replaced: Poisson(1) counts by comparing uniform()
+// with the cdf, one running sum per resample, std::lower_bound. Equal to the last bit, over uneven masses, a
+// shuffled sample order, more resamples than a multiple of four, and a plane that misses some grains.
+TEST(Waist, ResampledD86IsThePlainSumsAndSearchBitForBit) {
+    const std::size_t grains = 700;
+    RandomGenerator rng(3, RandomStream::grain_placement);
+    std::vector<PlaneRadii> planes(3);
+    for (std::size_t p = 0; p < planes.size(); ++p) {
+        for (std::uint32_t i = 0; i < grains - 50 * p; ++i) {
+            planes[p].r2.push_back(1e-9 * i * (1.0 + 0.1 * static_cast<double>(p)));
+            planes[p].sample_index.push_back(static_cast<std::uint32_t>((i * 337 + p) % grains));
+            planes[p].mass_kg.push_back(1e-12 * (0.5 + rng.uniform()));
+        }
+    }
+    const int resamples = 27;
+    const auto fast = resampled_d86(planes, grains, 11, resamples);
+    std::vector<double> cdf;
+    for (double term = 0.36787944117144233, sum = 0.0; cdf.size() < 13; term /= static_cast<double>(cdf.size()))
+        cdf.push_back(sum += term);
+    for (int b = 0; b < resamples; ++b) {
+        RandomGenerator draws(11, RandomStream::bootstrap, static_cast<std::uint64_t>(b));
+        std::vector<double> w(grains);
+        for (double& x : w) {
+            const double u = draws.uniform();
+            int k = 0;
+            while (k < 13 && u >= cdf[static_cast<std::size_t>(k)]) ++k;
+            x = k;
+        }
+        for (std::size_t p = 0; p < planes.size(); ++p) {
+            std::vector<double> cum;
+            double sum = 0.0;
+            for (std::size_t i = 0; i < planes[p].r2.size(); ++i)
+                cum.push_back(sum += w[planes[p].sample_index[i]] * planes[p].mass_kg[i]);
+            const double target = d86_fraction * sum * (1.0 - d86_slack);
+            const auto i = static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
+            const double plain = 2.0 * std::sqrt(planes[p].r2[std::min(i, cum.size() - 1)]);
+            EXPECT_EQ(fast[static_cast<std::size_t>(b)][p], plain) << "resample " << b << ", plane " << p;
+        }
+    }
 }

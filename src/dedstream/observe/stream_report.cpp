@@ -165,6 +165,11 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
         sample_index[static_cast<std::size_t>(all.grains[k].grain)] = static_cast<std::uint32_t>(k);
     bootstrap_waist_errors(c.waist, c.z_m, all.grains.size(), settings.seed, settings.waist_resamples,
                            [&](std::size_t first, std::size_t last, std::vector<PlaneRadii>& out) {
+                               if (block >= planes.size()) {  // every plane's points still at hand: no second walk
+                                   for (std::size_t k = first; k <= last; ++k)
+                                       out.push_back(plane_radii(points[k], mass, sample_index));
+                                   return;
+                               }
                                std::vector<TrajectoryRecorder::PlanePoints> window;
                                paths.first_crossing_points(
                                    std::vector<double>(planes.begin() + static_cast<std::ptrdiff_t>(first),

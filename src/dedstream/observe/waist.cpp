@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "dedstream/core/random.hpp"
 #include "dedstream/observe/work_plane.hpp"
@@ -25,14 +26,28 @@ constexpr std::array<double, 13> poisson1_cdf = [] {
     return f;
 }();
 
+// The same cdf as thresholds on the 53-bit integer n behind a uniform draw u = n 2^-53: u >= F exactly when
+// n >= ceil(F 2^53) (F 2^53 is exact: a power-of-two scaling), so the counts below are poisson1's of the same
+// draws without converting each to a double.
+constexpr std::array<std::uint64_t, 13> poisson1_thresholds = [] {
+    std::array<std::uint64_t, 13> t{};
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const double scaled = poisson1_cdf[k] * 0x1.0p53;
+        auto n = static_cast<std::uint64_t>(scaled);
+        if (static_cast<double>(n) < scaled) ++n;
+        t[k] = n;
+    }
+    return t;
+}();
+
 std::uint8_t poisson1(RandomGenerator& rng) {
-    const double u = rng.uniform();
-    // k: how many of the rising cdf values u reaches, the first four counted without branches (98 % of draws
+    const std::uint64_t n = rng.next_u64() >> 11;  // uniform() is n 2^-53
+    // k: how many of the rising thresholds n reaches, the first four counted without branches (98 % of draws
     // end there; a search's branch was mispredicted about once a draw, most of the resamples' drawing time).
-    std::uint8_t k = static_cast<std::uint8_t>((u >= poisson1_cdf[0]) + (u >= poisson1_cdf[1]) +
-                                               (u >= poisson1_cdf[2]) + (u >= poisson1_cdf[3]));
+    std::uint8_t k = static_cast<std::uint8_t>((n >= poisson1_thresholds[0]) + (n >= poisson1_thresholds[1]) +
+                                               (n >= poisson1_thresholds[2]) + (n >= poisson1_thresholds[3]));
     if (k == 4)
-        while (k < poisson1_cdf.size() && u >= poisson1_cdf[k]) ++k;
+        while (k < poisson1_thresholds.size() && n >= poisson1_thresholds[k]) ++k;
     return k;
 }
 
@@ -92,8 +107,13 @@ std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& pl
     // Resamples four at a time: each one's running sum is a chain of dependent additions (its order fixes its
     // rounding), so summing four side by side, each in its own order, keeps every result and the adder busy.
     constexpr std::size_t lanes = 4;
-    std::vector<std::uint8_t> weight(lanes * sample_size);  // [grain][lane]; a lane past the last resample: 0
-    std::vector<double> cum;                                // [lane][crossing]
+    // Two lanes to a vector (GCC and Clang's vector extension; SSE2 on x86-64): IEEE additions and products lane
+    // by lane, the same roundings as scalar code.
+    using Pair = double __attribute__((vector_size(16)));
+    // [grain][lane]; a lane past the last resample: 0. Doubles (32 bytes a grain), converted once per draw: bytes
+    // converted in the sums took 14 of their 28 instructions a crossing (callgrind), and floats 10.
+    std::vector<double> weight(lanes * sample_size);
+    std::vector<double> cum;  // [crossing][lane]: one lane's sums a stride apart
     for (int b0 = 0; b0 < resamples; b0 += static_cast<int>(lanes)) {
         const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples - b0));
         for (std::size_t l = 0; l < lanes; ++l) {
@@ -109,24 +129,39 @@ std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& pl
             const PlaneRadii& plane = planes[p];
             // The weighted masses' running sums in the radii's order, in one pass: the last is the total (the
             // same additions in the same order as summing it apart), and the first sum that reaches the target
-            // is found in them (non-decreasing: the terms are >= 0) instead of summing a second time.
+            // is found in them (non-decreasing: the terms are >= 0) instead of summing a second time. The lanes
+            // of one crossing lie side by side, so the compiler adds them as vectors (each lane's additions in
+            // its own order still: the same sums).
             const std::size_t n = plane.r2.size();
             if (n == 0) continue;
             cum.resize(lanes * n);
-            double sum[lanes] = {};
+            Pair sum01 = {0.0, 0.0}, sum23 = {0.0, 0.0};
             for (std::size_t i = 0; i < n; ++i) {
-                const std::uint8_t* w = &weight[static_cast<std::size_t>(plane.sample_index[i]) * lanes];
+                const double* w = &weight[static_cast<std::size_t>(plane.sample_index[i]) * lanes];
                 const double m = plane.mass_kg[i];
-                for (std::size_t l = 0; l < lanes; ++l) cum[l * n + i] = sum[l] += w[l] * m;
+                Pair w01, w23;
+                std::memcpy(&w01, w, sizeof w01);
+                std::memcpy(&w23, w + 2, sizeof w23);
+                sum01 += w01 * m;
+                sum23 += w23 * m;
+                std::memcpy(&cum[i * lanes], &sum01, sizeof sum01);
+                std::memcpy(&cum[i * lanes + 2], &sum23, sizeof sum23);
             }
+            const double sum[lanes] = {sum01[0], sum01[1], sum23[0], sum23[1]};
             for (std::size_t l = 0; l < used; ++l) {
-                const auto first = cum.begin() + static_cast<std::ptrdiff_t>(l * n),
-                           last = first + static_cast<std::ptrdiff_t>(n);
-                const double total = *(last - 1);
+                const double total = sum[l];
                 if (!(total > 0.0)) continue;
                 const double target = d86_fraction * total * (1.0 - d86_slack);
-                const auto i = static_cast<std::size_t>(std::lower_bound(first, last, target) - first);
-                out[static_cast<std::size_t>(b0) + l][p] = 2.0 * std::sqrt(plane.r2[std::min(i, n - 1)]);
+                // std::lower_bound over lane l: the first crossing whose running sum is not below the target.
+                std::size_t lo = 0, hi = n;
+                while (lo < hi) {
+                    const std::size_t mid = lo + (hi - lo) / 2;
+                    if (cum[mid * lanes + l] < target)
+                        lo = mid + 1;
+                    else
+                        hi = mid;
+                }
+                out[static_cast<std::size_t>(b0) + l][p] = 2.0 * std::sqrt(plane.r2[std::min(lo, n - 1)]);
             }
         }
     }
