@@ -181,28 +181,30 @@ namespace {
 // any (a stream that never stops), else all; T = their count / N_dot, with
 // N_dot the case's insertion rate, or a supplied inflow's own, (G - 1) / the
 // span of its entry times.
-observe::CameraImage camera_image(const model::Case& c, const observe::CameraRecorder& camera, bool supplied) {
-    const auto& entries = camera.entry_times();
+observe::CameraImage camera_image(const model::Case& c, const observe::FlightRecorder& flights, bool supplied) {
+    const std::int64_t entered = flights.grains_entered();
     double first = std::numeric_limits<double>::infinity(), last = -first;
-    for (const auto& [grain, t] : entries) {
-        first = std::min(first, t);
-        last = std::max(last, t);
+    for (std::int64_t g = 0; g < flights.grains(); ++g) {
+        if (!flights.entered(g)) continue;
+        first = std::min(first, flights.entry_time_s(g));
+        last = std::max(last, flights.entry_time_s(g));
     }
-    const double rate =
-        supplied ? (entries.size() > 1 && last > first ? static_cast<double>(entries.size() - 1) / (last - first)
-                                                       : std::numeric_limits<double>::quiet_NaN())
-                 : inflow::insertion_rate_per_s(c.powder, c.process);
+    const double rate = supplied ? (entered > 1 && last > first ? static_cast<double>(entered - 1) / (last - first)
+                                                                : std::numeric_limits<double>::quiet_NaN())
+                                 : inflow::insertion_rate_per_s(c.powder, c.process);
     const inflow::SteadyWindow window = inflow::steady_state_window(inflow::steady_state_flight_time_s(c), first, last);
     std::vector<std::int64_t> imaged, all;
-    for (const auto& [grain, t] : entries) {
-        all.push_back(grain);
-        if (window.contains(t)) imaged.push_back(grain);
+    for (std::int64_t g = 0; g < flights.grains(); ++g) {
+        if (!flights.entered(g)) continue;
+        all.push_back(g);
+        if (window.contains(flights.entry_time_s(g))) imaged.push_back(g);
     }
     if (imaged.empty()) imaged = all;
     std::sort(imaged.begin(), imaged.end());
     const double window_s = static_cast<double>(imaged.size()) / rate;
-    observe::CameraImage image = camera.render(observe::camera_grid_of(c), c.observe.camera_extinction,
-                                               std::isfinite(window_s) ? window_s : 0.0, imaged);
+    observe::CameraImage image =
+        observe::render_camera(flights, observe::camera_grid_of(c), c.observe.camera_extinction,
+                               std::isfinite(window_s) ? window_s : 0.0, imaged);
     for (double z : caustic_planes_m(c)) image.width14.push_back({z, image.width14_m(z)});
     return image;
 }
@@ -233,14 +235,9 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (c.substrate.enabled()) observers.add(substrate);
     const bool with_camera =
         std::find(c.observe.outputs.begin(), c.observe.outputs.end(), "camera") != c.observe.outputs.end();
-    observe::CameraRecorder camera(motion::FlightLaw::of(c), gas::drag_law_of(c));
-    if (with_camera) observers.add(camera);
-    std::optional<observe::AxialOpticalDepth> beam_depth;
-    if (c.laser.enabled()) {
-        beam_depth.emplace(observe::laser_depth_settings(c, inflow::typical_grain_speed_m_s(c)),
-                           motion::FlightLaw::of(c), gas::drag_law_of(c));
-        observers.add(*beam_depth);
-    }
+    // The camera and the laser integrate over the free flights after the run: one recorder keeps them for both.
+    observe::FlightRecorder flights(motion::FlightLaw::of(c), gas::drag_law_of(c));
+    if (with_camera || c.laser.enabled()) observers.add(flights);
     for (observe::Observer* o : options.observers) observers.add(*o);
 
     std::unique_ptr<engines::Engine> own_engine = options.engine ? nullptr : engines::make_engine(c.run.engine);
@@ -271,11 +268,14 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (by_class) r.size_classes = size_class_results(c, classes, fractions);
     launch_speeds(c, by_class ? &classes : nullptr, r);
     if (c.substrate.enabled()) r.substrate = substrate.report();
-    if (with_camera) r.camera = camera_image(c, camera, options.supply != nullptr);
-    if (beam_depth) {
-        beam_depth->finish(G / r.insertion_rate_per_s);
+    flights.finish();
+    if (with_camera) r.camera = camera_image(c, flights, options.supply != nullptr);
+    if (c.laser.enabled()) {
+        observe::AxialOpticalDepth beam_depth(observe::laser_depth_settings(c, inflow::typical_grain_speed_m_s(c)),
+                                              flights);
+        beam_depth.finish(G / r.insertion_rate_per_s);
         r.laser =
-            observe::make_laser_report(c, *beam_depth, gas::drag_law_of(c),
+            observe::make_laser_report(c, beam_depth, gas::drag_law_of(c),
                                        by_class ? &classes.grain_classes() : nullptr, by_class ? classes.classes() : 0);
     }
     if (!options.work_plane) {

@@ -334,7 +334,7 @@ TEST(Camera, WidthsMatchABruteForceRenderingOfTheSamePaths) {
 
 // The same image whatever the threads: fixed chunks summed in order.
 TEST(Camera, TheImageIsTheSameWhateverTheThreadCount) {
-    CameraRecorder rec(motion::FlightLaw({0, 0, 9.81}));
+    FlightRecorder rec(motion::FlightLaw({0, 0, 9.81}));
     std::vector<std::int64_t> grains;
     for (std::int64_t g = 0; g < 5000; ++g) {
         const double u = static_cast<double>(g) / 5000.0;
@@ -343,11 +343,12 @@ TEST(Camera, TheImageIsTheSameWhateverTheThreadCount) {
         rec.on_grain_left(g, u * 1e-3 + 3e-3, {}, {});
         grains.push_back(g);
     }
+    rec.finish();
     const CameraGrid grid = small_grid();
     set_parallel_threads(1);
-    const CameraImage one = rec.render(grid, 1.0, 1e-3, grains);
+    const CameraImage one = render_camera(rec, grid, 1.0, 1e-3, grains);
     set_parallel_threads(2);
-    const CameraImage two = rec.render(grid, 1.0, 1e-3, grains);
+    const CameraImage two = render_camera(rec, grid, 1.0, 1e-3, grains);
     set_parallel_threads(parallel_threads());
     ASSERT_EQ(one.optical_depth.size(), two.optical_depth.size());
     for (std::size_t p = 0; p < one.optical_depth.size(); ++p) ASSERT_EQ(one.optical_depth[p], two.optical_depth[p]);

@@ -85,13 +85,13 @@ model::Case column_case() {
 }
 
 // Feeds one grain falling straight down from (x, y, 0) at v0 until the domain's depth.
-void fall(observe::AxialOpticalDepth& depth, const motion::FlightLaw& law, std::int64_t grain, double x, double y,
+void fall(observe::FlightRecorder& flights, const motion::FlightLaw& law, std::int64_t grain, double x, double y,
           double v0, double radius, double depth_m, double t0 = 0.0) {
     const Vec3 p{x, y, 0.0}, v{0.0, 0.0, v0};
-    depth.on_grain_inserted(grain, t0, p, v, radius);
-    depth.on_free_flight(grain, t0, p, v);
+    flights.on_grain_inserted(grain, t0, p, v, radius);
+    flights.on_free_flight(grain, t0, p, v);
     const double t = law.time_to_plane_down(p, v, depth_m);
-    depth.on_grain_left(grain, t0 + t, law.advance_position(p, v, t), law.advance_velocity(v, t));
+    flights.on_grain_left(grain, t0 + t, law.advance_position(p, v, t), law.advance_velocity(v, t));
 }
 
 // A uniform column: four grains over every pixel, at the quarter points,
@@ -101,8 +101,9 @@ struct Column {
     model::Case c = column_case();
     motion::FlightLaw law{Vec3{0.0, 0.0, g}};
     double v0 = 5.0, radius = 15e-6, averaging_time = 0.0;
+    observe::FlightRecorder flights{law};
     observe::AxialOpticalDepth depth;
-    explicit Column(double tau_at_depth) : depth(observe::laser_depth_settings(c, 5.0), law) {
+    explicit Column(double tau_at_depth) : depth(observe::laser_depth_settings(c, 5.0), flights) {
         const double a = depth.pixel_m() * depth.pixel_m();
         averaging_time = 4.0 * pi * radius * radius * fall_time(c.domain.depth_m) / (tau_at_depth * a);
         std::int64_t grain = 0;
@@ -110,8 +111,9 @@ struct Column {
             for (int ix = 0; ix < depth.pixels(); ++ix)
                 for (double dx : {-0.25, 0.25})
                     for (double dy : {-0.25, 0.25})
-                        fall(depth, law, grain++, depth.pixel_centre_m(ix) + dx * depth.pixel_m(),
+                        fall(flights, law, grain++, depth.pixel_centre_m(ix) + dx * depth.pixel_m(),
                              depth.pixel_centre_m(iy) + dy * depth.pixel_m(), v0, radius, c.domain.depth_m);
+        flights.finish();
         depth.finish(averaging_time);
     }
     double fall_time(double z) const { return (std::sqrt(v0 * v0 + 2.0 * g * z) - v0) / g; }
@@ -138,17 +140,19 @@ TEST(LaserAttenuation, UniformColumnFollowsBeerLambert) {
 // the deepest plane, absorbed and scattered add up to the beam's.
 observe::LaserReport random_cloud(const model::Case& c, int n = 20000) {
     motion::FlightLaw law{Vec3{0.0, 0.0, g}};
-    observe::AxialOpticalDepth depth(observe::laser_depth_settings(c, 5.0), law);
+    observe::FlightRecorder flights(law);
+    observe::AxialOpticalDepth depth(observe::laser_depth_settings(c, 5.0), flights);
     RandomGenerator rng(7, RandomStream::grain_placement);
     for (std::int64_t k = 0; k < n; ++k) {
         const double x = (rng.uniform() - 0.5) * 2.4e-3, y = (rng.uniform() - 0.5) * 2.4e-3;
         const Vec3 p{x, y, 0.0}, v{(rng.uniform() - 0.5) * 0.4, (rng.uniform() - 0.5) * 0.4, 5.0};
         const double t0 = k * 1e-6;
-        depth.on_grain_inserted(k, t0, p, v, 15e-6);
-        depth.on_free_flight(k, t0, p, v);
+        flights.on_grain_inserted(k, t0, p, v, 15e-6);
+        flights.on_free_flight(k, t0, p, v);
         const double t = law.time_to_plane_down(p, v, c.domain.depth_m);
-        depth.on_grain_left(k, t0 + t, law.advance_position(p, v, t), law.advance_velocity(v, t));
+        flights.on_grain_left(k, t0 + t, law.advance_position(p, v, t), law.advance_velocity(v, t));
     }
+    flights.finish();
     depth.finish(n * 1e-6);
     return observe::make_laser_report(c, depth, nullptr);
 }
@@ -232,15 +236,18 @@ TEST(LaserHeating, SingleGrainInCollimatedBeamMatchesScipy) {
     const observe::AxialOpticalDepth::Settings s = observe::laser_depth_settings(c, v0);
     // The pixels inside the top hat hold its power: I = P / (their area).
     {
-        const observe::AxialOpticalDepth probe(s, law);
+        const observe::FlightRecorder none(law);
+        const observe::AxialOpticalDepth probe(s, none);
         int inside = 0;
         for (int iy = 0; iy < probe.pixels(); ++iy)
             for (int ix = 0; ix < probe.pixels(); ++ix)
                 if (std::hypot(probe.pixel_centre_m(ix), probe.pixel_centre_m(iy)) <= 2e-3) ++inside;
         c.laser.power_w = 5.0e8 * inside * probe.pixel_m() * probe.pixel_m();
     }
-    observe::AxialOpticalDepth depth(s, law);
-    fall(depth, law, 0, 0.0, 0.0, v0, 15e-6, c.domain.depth_m);
+    observe::FlightRecorder flights(law);
+    observe::AxialOpticalDepth depth(s, flights);
+    fall(flights, law, 0, 0.0, 0.0, v0, 15e-6, c.domain.depth_m);
+    flights.finish();
     depth.finish(1e9);
     const observe::LaserReport r = observe::make_laser_report(c, depth, nullptr);
     double worst = 0.0;

@@ -7,56 +7,15 @@
 
 namespace dedstream::observe {
 
-AxialOpticalDepth::AxialOpticalDepth(const Settings& s, const motion::FlightLaw& law,
-                                     std::shared_ptr<const motion::DragFlightLaw> drag)
-    : s_(s), law_(law), drag_(std::move(drag)) {
+AxialOpticalDepth::AxialOpticalDepth(const Settings& s, const FlightRecorder& flights) : s_(s), rec_(flights) {
     pixels_ = 2 * static_cast<int>(std::ceil(s.half_width_m / s.pixel_m));
     layers_ = static_cast<int>(std::ceil(s.depth_m / s.layer_m));
-}
-
-void AxialOpticalDepth::on_grain_inserted(std::int64_t grain, double, const Vec3&, const Vec3&, double radius_m) {
-    const auto g = static_cast<std::size_t>(grain);
-    if (g >= radius_.size()) radius_.resize(g + 1, 0.0);
-    radius_[g] = radius_m;
-}
-
-void AxialOpticalDepth::on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) {
-    close(grain, time_s);
-    open_[grain] = {grain, time_s, time_s, position, velocity};
-}
-
-void AxialOpticalDepth::on_contact_began(const ContactRecord& c) {
-    close(c.grain_i, c.onset_time_s);
-    close(c.grain_j, c.onset_time_s);
-}
-
-void AxialOpticalDepth::on_grain_left(std::int64_t grain, double time_s, const Vec3&, const Vec3&) {
-    close(grain, time_s);
-}
-
-void AxialOpticalDepth::close(std::int64_t grain, double until_s) {
-    const auto it = open_.find(grain);
-    if (it == open_.end()) return;
-    Flight f = it->second;
-    open_.erase(it);
-    f.t1 = until_s;
-    if (f.t1 > f.t0) flights_.push_back(f);
-}
-
-AxialOpticalDepth::Walker::Walker(const AxialOpticalDepth& owner, const Flight& f) : o_(owner), f_(f) {
-    if (o_.drag_) piece_ = o_.drag_->first_piece(f.t0, f.x0, f.v0, o_.radius_m(f.grain));
-}
-
-motion::FlightState AxialOpticalDepth::Walker::at(double t) {
-    if (!o_.drag_) return o_.law_.advance(f_.x0, f_.v0, t - f_.t0);
-    while (piece_.t1() < t) piece_ = o_.drag_->next_piece(piece_);
-    return {o_.drag_->position(piece_, t), o_.drag_->velocity(piece_, t)};
 }
 
 bool AxialOpticalDepth::over_pixels(const Flight& f, double& ta, double& tb) const {
     ta = f.t0;
     tb = f.t1;
-    if (drag_ || law_.gravity().x != 0.0 || law_.gravity().y != 0.0) return true;
+    if (rec_.drag() || rec_.law().gravity().x != 0.0 || rec_.law().gravity().y != 0.0) return true;
     const double half =
         0.5 * pixels_ * s_.pixel_m * std::max({1.0, ray_scale(0.0), ray_scale(s_.depth_m)}) * (1.0 + 1e-12);
     const auto clip = [&](double x0, double v) {
@@ -76,20 +35,14 @@ bool AxialOpticalDepth::over_pixels(const Flight& f, double& ta, double& tb) con
 
 void AxialOpticalDepth::finish(double averaging_time_s) {
     averaging_time_ = averaging_time_s;
-    std::stable_sort(flights_.begin(), flights_.end(), [](const Flight& a, const Flight& b) {
-        return a.grain != b.grain ? a.grain < b.grain : a.t0 < b.t0;
-    });
-    begin_.assign(radius_.size() + 1, flights_.size());
-    for (std::size_t k = flights_.size(); k-- > 0;) begin_[static_cast<std::size_t>(flights_[k].grain)] = k;
-    for (std::size_t g = radius_.size(); g-- > 0;) begin_[g] = std::min(begin_[g], begin_[g + 1]);
 
     const auto n = static_cast<std::size_t>(pixels_);
     const std::size_t plane = n * n;
     own_.assign(plane * static_cast<std::size_t>(layers_), 0.0);
     top_.assign(plane * static_cast<std::size_t>(layers_ + 1), 0.0);
     const double per_sample = s_.sample_interval_s / (averaging_time_s * s_.pixel_m * s_.pixel_m);
-    for (const Flight& f : flights_) {
-        const double r = radius_m(f.grain);
+    for (const Flight& f : rec_.flights()) {  // by grain, then time
+        const double r = rec_.radius_m(f.grain);
         const double weight = s_.extinction_efficiency * pi * r * r * per_sample;
         for_each_sample(f, [&](double, const Vec3& p) {
             int ix = 0, iy = 0;

@@ -10,27 +10,22 @@
 // same w(z)) energy flows along the hyperbolae x w0 / w(z) = const, so the
 // pixel (xi, eta) covers x = xi s(z), y = eta s(z), s(z) = w(z) / w0 =
 // sqrt(1 + ((z - z_f) / z_R)^2), and its area at z is s(z)^2 dxi deta (a
-// collimated beam, z_R = 0: columns along z). Engines
-// report where each grain's free flight starts (on_free_flight); this
-// follows its free path (the flight law, or the drag law's pieces) until the
-// grain's next contact or exit, as DensitySampler does, and keeps the flights
-// for the walks the laser's heating makes along the same paths. A flight's
+// collimated beam, z_R = 0: columns along z). The grains' free flights come
+// from the run's FlightRecorder (the flight law's paths, or the drag law's
+// pieces), which the laser's heating then walks again. A flight's
 // time is sampled at t = k * interval (samples of weight interval: the time
 // average without bias); the nanoseconds of a contact are not.
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
 #include "dedstream/core/vec3.hpp"
-#include "dedstream/motion/drag_flight.hpp"
-#include "dedstream/motion/flight_law.hpp"
-#include "dedstream/observe/events.hpp"
+#include "dedstream/observe/flight_recorder.hpp"
 
 namespace dedstream::observe {
 
-class AxialOpticalDepth final : public Observer {
+class AxialOpticalDepth {
 public:
     struct Settings {
         double half_width_m = 0;  // pixels cover |x|, |y| <= about this
@@ -41,18 +36,13 @@ public:
         double extinction_efficiency = 1;      // Q
         double focus_z_m = 0, rayleigh_m = 0;  // the rays' s(z); z_R = 0: s = 1
     };
-    AxialOpticalDepth(const Settings& s, const motion::FlightLaw& law,
-                      std::shared_ptr<const motion::DragFlightLaw> drag = nullptr);
+    // Reads `flights` (which must outlive it) after the run.
+    AxialOpticalDepth(const Settings& s, const FlightRecorder& flights);
 
-    void on_grain_inserted(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity,
-                           double radius_m) override;
-    void on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) override;
-    void on_contact_began(const ContactRecord& c) override;
-    void on_grain_left(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) override;
-
-    // After the run: bins every flight's samples into the pixels' layers and
-    // sums them down each column; T the averaging time.
+    // After the run (and flights.finish()): bins every flight's samples into
+    // the pixels' layers and sums them down each column; T the averaging time.
     void finish(double averaging_time_s);
+    const FlightRecorder& recorder() const { return rec_; }
 
     int pixels() const { return pixels_; }  // per side
     double pixel_m() const { return s_.pixel_m; }
@@ -88,28 +78,7 @@ public:
     const Settings& settings() const { return s_; }
     double averaging_time_s() const { return averaging_time_; }
 
-    struct Flight {
-        std::int64_t grain;
-        double t0, t1;
-        Vec3 x0, v0;
-    };
-    // After finish(): by grain, then time; grain g's are [first_flight(g), first_flight(g + 1)).
-    const std::vector<Flight>& flights() const { return flights_; }
-    std::size_t first_flight(std::int64_t grain) const { return begin_[static_cast<std::size_t>(grain)]; }
-    std::int64_t grains() const { return static_cast<std::int64_t>(radius_.size()); }
-    double radius_m(std::int64_t grain) const { return radius_[static_cast<std::size_t>(grain)]; }
-
-    // A grain's state along one flight, for walks forward in time.
-    class Walker {
-    public:
-        Walker(const AxialOpticalDepth& owner, const Flight& f);
-        motion::FlightState at(double t);  // t non-decreasing from call to call
-
-    private:
-        const AxialOpticalDepth& o_;
-        const Flight& f_;
-        motion::DragPiece piece_;
-    };
+    using Flight = FlightRecorder::Flight;
     // The part [ta, tb] of a flight that can be over the pixels (most of a
     // stream's paths are not: they pass the beam only near the focus): over
     // the grid at its widest in the domain. Exact for columns without drag (x
@@ -119,20 +88,12 @@ public:
     // Calls f(t, position) at the samples of a flight over the pixels: t = k * interval in [t0, t1).
     template <typename F>
     void for_each_sample(const Flight& flight, F&& f) const;
-    const motion::DragFlightLaw* drag() const { return drag_.get(); }
 
 private:
-    void close(std::int64_t grain, double until_s);
-
     Settings s_;
-    motion::FlightLaw law_;
-    std::shared_ptr<const motion::DragFlightLaw> drag_;
+    const FlightRecorder& rec_;
     int pixels_ = 0, layers_ = 0;
     double averaging_time_ = 0;
-    std::vector<double> radius_;  // per grain
-    std::unordered_map<std::int64_t, Flight> open_;
-    std::vector<Flight> flights_;
-    std::vector<std::size_t> begin_;
     // Per layer, per pixel (row-major, y then x): the optical depth at the
     // layer's top and the layer's own.
     std::vector<double> top_, own_;
@@ -143,7 +104,7 @@ void AxialOpticalDepth::for_each_sample(const Flight& flight, F&& f) const {
     const double dt = s_.sample_interval_s;
     double ta = 0, tb = 0;
     if (!over_pixels(flight, ta, tb)) return;
-    Walker walk(*this, flight);
+    FlightRecorder::Walker walk(rec_, flight);
     for (auto k = static_cast<std::int64_t>(std::ceil(ta / dt));; ++k) {
         const double t = static_cast<double>(k) * dt;
         if (t >= flight.t1 || t > tb) break;

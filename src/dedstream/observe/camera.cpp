@@ -136,59 +136,33 @@ void render_quadratic(const Vec3& a, const Vec3& b, const Vec3& c, double durati
     }
 }
 
-CameraRecorder::CameraRecorder(const motion::FlightLaw& law, std::shared_ptr<const motion::DragFlightLaw> drag)
-    : law_(law), drag_(std::move(drag)) {}
+namespace {
 
-void CameraRecorder::on_grain_inserted(std::int64_t grain, double time_s, const Vec3&, const Vec3&, double radius_m) {
-    radius_[grain] = radius_m;
-    entry_[grain] = time_s;
-}
-
-void CameraRecorder::on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) {
-    close(grain, time_s);
-    open_[grain] = {grain, time_s, time_s, position, velocity};
-}
-
-void CameraRecorder::on_contact_began(const ContactRecord& c) {
-    close(c.grain_i, c.onset_time_s);
-    close(c.grain_j, c.onset_time_s);
-}
-
-void CameraRecorder::on_grain_left(std::int64_t grain, double time_s, const Vec3&, const Vec3&) {
-    close(grain, time_s);
-}
-
-void CameraRecorder::close(std::int64_t grain, double until_s) {
-    const auto it = open_.find(grain);
-    if (it == open_.end()) return;
-    Flight f = it->second;
-    open_.erase(it);
-    f.t1 = until_s;
-    if (f.t1 > f.t0) flights_.push_back(f);
-}
-
-void CameraRecorder::render_flight(const Flight& f, double weight, const CameraGrid& grid,
-                                   std::vector<double>& image) const {
-    if (!drag_) {
-        render_quadratic(f.x0, f.v0, law_.gravity(), f.t1 - f.t0, weight, grid, image);
+// Adds weight * (time over each pixel) of one flight to `image`.
+void render_flight(const FlightRecorder& rec, const FlightRecorder::Flight& f, double weight, const CameraGrid& grid,
+                   std::vector<double>& image) {
+    const motion::DragFlightLaw* drag = rec.drag();
+    if (!drag) {
+        render_quadratic(f.x0, f.v0, rec.law().gravity(), f.t1 - f.t0, weight, grid, image);
         return;
     }
     // Chords of the drag law's pieces: a chord of length h departs from the
     // path by at most |x''| h^2 / 8 (in the image's plane), kept below the tolerance.
-    drag_->walk(f.t0, f.x0, f.v0, radius_.at(f.grain), [&](const motion::DragPiece& p) {
+    drag->walk(f.t0, f.x0, f.v0, rec.radius_m(f.grain), [&](const motion::DragPiece& p) {
         const double ua = std::max(f.t0, p.t0), ub = std::min(f.t1, p.t1());
         if (ub > ua) {
-            const motion::AccelerationBox box = drag_->acceleration_box(p);
+            const motion::AccelerationBox box = drag->acceleration_box(p);
             const double ax = std::max(std::abs(box.lo.x), std::abs(box.hi.x));
             const double az = std::max(std::abs(box.lo.z), std::abs(box.hi.z));
             const double bound = std::hypot(ax, az);
-            const double n = std::ceil((ub - ua) * std::sqrt(bound / (8.0 * chord_tolerance_pixels * grid.pixel_m)));
+            const double n =
+                std::ceil((ub - ua) * std::sqrt(bound / (8.0 * camera_chord_tolerance_pixels * grid.pixel_m)));
             const auto chords = std::max<std::int64_t>(1, static_cast<std::int64_t>(n));
             const double h = (ub - ua) / static_cast<double>(chords);
-            Vec3 from = drag_->position(p, ua);
+            Vec3 from = drag->position(p, ua);
             for (std::int64_t k = 1; k <= chords; ++k) {
                 const double t = k == chords ? ub : ua + static_cast<double>(k) * h;
-                const Vec3 to = drag_->position(p, t);
+                const Vec3 to = drag->position(p, t);
                 const double span = t - (ua + static_cast<double>(k - 1) * h);
                 render_quadratic(from, (to - from) * (1.0 / span), Vec3{}, span, weight, grid, image);
                 from = to;
@@ -198,8 +172,10 @@ void CameraRecorder::render_flight(const Flight& f, double weight, const CameraG
     });
 }
 
-CameraImage CameraRecorder::render(const CameraGrid& grid, double extinction, double window_s,
-                                   const std::vector<std::int64_t>& imaged) const {
+}  // namespace
+
+CameraImage render_camera(const FlightRecorder& rec, const CameraGrid& grid, double extinction, double window_s,
+                          const std::vector<std::int64_t>& imaged) {
     CameraImage out;
     out.grid = grid;
     out.extinction = extinction;
@@ -209,13 +185,11 @@ CameraImage CameraRecorder::render(const CameraGrid& grid, double extinction, do
     if (imaged.empty() || !(window_s > 0.0)) return out;
     std::vector<std::int64_t> chosen = imaged;
     std::sort(chosen.begin(), chosen.end());
-    // The imaged grains' flights in the order of grains and time, whatever
-    // order the engine reported them in.
-    std::vector<Flight> flights;
-    for (const Flight& f : flights_)
+    // The imaged grains' flights in the order of grains and time (the finished recorder's), whatever order the
+    // engine reported them in.
+    std::vector<FlightRecorder::Flight> flights;
+    for (const FlightRecorder::Flight& f : rec.flights())
         if (std::binary_search(chosen.begin(), chosen.end(), f.grain)) flights.push_back(f);
-    std::sort(flights.begin(), flights.end(),
-              [](const Flight& a, const Flight& b) { return a.grain != b.grain ? a.grain < b.grain : a.t0 < b.t0; });
     // Fixed chunks, each into its own image, summed in order: the same sums
     // whatever the threads (at most 256 MB of partial images).
     const double image_bytes = static_cast<double>(grid.size()) * sizeof(double);
@@ -228,9 +202,9 @@ CameraImage CameraRecorder::render(const CameraGrid& grid, double extinction, do
         std::vector<double>& image = partial[static_cast<std::size_t>(k)];
         image.assign(grid.size(), 0.0);
         for (std::int64_t i = n * k / chunks; i < n * (k + 1) / chunks; ++i) {
-            const Flight& f = flights[static_cast<std::size_t>(i)];
-            const double r = radius_.at(f.grain);
-            render_flight(f, per_area * r * r, grid, image);
+            const FlightRecorder::Flight& f = flights[static_cast<std::size_t>(i)];
+            const double r = rec.radius_m(f.grain);
+            render_flight(rec, f, per_area * r * r, grid, image);
         }
     });
     for (const auto& image : partial)

@@ -10,25 +10,21 @@
 // imaged grains stand for (their count / the insertion rate). The image is
 // what the back light shows through the stream, e^(-tau) (docs/theory/camera.md).
 //
-// The recorder keeps every free flight (its anchor state and end, as the
-// density sampler does); render() integrates each flight across the pixel
-// grid after the run, when the steady-state window is known. Free flight
+// The run's FlightRecorder keeps every free flight (its anchor state and
+// end); render_camera() integrates each flight across the pixel grid after
+// the run, when the steady-state window is known. Free flight
 // under gravity alone is a parabola: the instants it crosses pixel edges are
 // roots of quadratics, exact. Under gas drag the path is the drag law's
 // pieces, followed on chords within `chord_tolerance_pixels` of the path (from the
 // piece's bound on the acceleration). The few nanoseconds of each contact
 // are left out (a pixel takes a grain microseconds to cross).
 #include <cstdint>
-#include <memory>
-#include <unordered_map>
 #include <vector>
 
 #include "dedstream/core/key_text.hpp"
 #include "dedstream/core/vec3.hpp"
 #include "dedstream/model/case.hpp"
-#include "dedstream/motion/drag_flight.hpp"
-#include "dedstream/motion/flight_law.hpp"
-#include "dedstream/observe/events.hpp"
+#include "dedstream/observe/flight_recorder.hpp"
 
 namespace dedstream::observe {
 
@@ -78,43 +74,13 @@ CameraGrid camera_grid_of(const model::Case& c);
 // Refuses (InputError) a camera with more than max_camera_pixels pixels.
 void validate_camera(const model::Case& c, const KeyText& keys);
 
-class CameraRecorder final : public Observer {
-public:
-    CameraRecorder(const motion::FlightLaw& law, std::shared_ptr<const motion::DragFlightLaw> drag = nullptr);
+// A chord of a drag path departs from it by at most this share of a pixel (50 nm of a 0.05 mm pixel).
+inline constexpr double camera_chord_tolerance_pixels = 1e-3;
 
-    void on_grain_inserted(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity,
-                           double radius_m) override;
-    void on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) override;
-    void on_contact_began(const ContactRecord& c) override;
-    void on_grain_left(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) override;
-
-    // Entry time per grain seen (for the steady-state window).
-    const std::unordered_map<std::int64_t, double>& entry_times() const { return entry_; }
-
-    // The image of the grains `imaged` (grain numbers; every flight of each)
-    // standing for window_s seconds. The same image whatever the thread count.
-    CameraImage render(const CameraGrid& grid, double extinction, double window_s,
-                       const std::vector<std::int64_t>& imaged) const;
-
-    // A chord of a drag path departs from it by at most this share of a pixel (50 nm of a 0.05 mm pixel).
-    static constexpr double chord_tolerance_pixels = 1e-3;
-
-private:
-    struct Flight {
-        std::int64_t grain;
-        double t0, t1;
-        Vec3 x0, v0;
-    };
-    void close(std::int64_t grain, double until_s);
-    // Adds weight * (time over each pixel) of one flight to `image`.
-    void render_flight(const Flight& f, double weight, const CameraGrid& grid, std::vector<double>& image) const;
-
-    motion::FlightLaw law_;
-    std::shared_ptr<const motion::DragFlightLaw> drag_;
-    std::unordered_map<std::int64_t, double> radius_, entry_;
-    std::unordered_map<std::int64_t, Flight> open_;
-    std::vector<Flight> flights_;
-};
+// The image of the grains `imaged` (grain numbers; every flight of each) standing for window_s seconds, from
+// the flights of a finished recorder. The same image whatever the thread count.
+CameraImage render_camera(const FlightRecorder& flights, const CameraGrid& grid, double extinction, double window_s,
+                          const std::vector<std::int64_t>& imaged);
 
 // Adds weight * (time over each pixel) of the path p(s) = a + b s + c s^2 / 2,
 // s in [0, duration] (x and z only), to `image`: exact, from the instants the

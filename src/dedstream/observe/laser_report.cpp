@@ -170,8 +170,9 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
     // What the grains above each plane took out of the beam: each sample of
     // a flight shadows Q pi r^2 I for the sample's interval, of the stream's
     // averaging time (the same samples as the optical depth).
-    const std::int64_t grains = depth.grains();
-    const auto& flights = depth.flights();
+    const FlightRecorder& rec = depth.recorder();
+    const std::int64_t grains = rec.grains();
+    const auto& flights = rec.flights();
     const double q = c.laser.extinction_efficiency;
     const double per_time = depth.settings().sample_interval_s / depth.averaging_time_s();
     std::vector<double> extinct_by_grain(static_cast<std::size_t>(grains) * planes, 0.0);
@@ -180,10 +181,10 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
     const GrainHeating heating(ThermalProperties::of(c));
     const double heating_step = 8.0 * depth.settings().sample_interval_s;  // four pixels at the grains' speed
     parallel_for(grains, [&](std::int64_t g) {
-        const double radius = depth.radius_m(g);
+        const double radius = rec.radius_m(g);
         const double shadow = q * pi * radius * radius * per_time;
         double* extinct = extinct_by_grain.data() + static_cast<std::size_t>(g) * planes;
-        const std::size_t first = depth.first_flight(g), last = depth.first_flight(g + 1);
+        const std::size_t first = rec.first_flight(g), last = rec.first_flight(g + 1);
         // Heating along the grain's flights, in time order.
         double h = 0.0;
         double last_z = -std::numeric_limits<double>::infinity();
@@ -204,7 +205,7 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
             // A plane crossed between two flights (in a contact): the enthalpy then.
             for (std::size_t k = 0; k < planes; ++k)
                 if (!crossed[k] && last_z < standoffs[k] && flight.x0.z >= standoffs[k]) record(k, h);
-            AxialOpticalDepth::Walker walk(depth, flight);
+            FlightRecorder::Walker walk(rec, flight);
             const auto sample = [&](double t, double& intensity, double& slip) {
                 const motion::FlightState s = walk.at(t);
                 const Vec3 gas = drag ? drag->drag().flow->velocity(s.position) : Vec3{0.0, 0.0, 0.0};
@@ -260,7 +261,7 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
         for (std::int64_t g = 0; g < grains; ++g) {
             const double t = r.crossing_temperature_k[k][static_cast<std::size_t>(g)];
             if (std::isnan(t)) continue;
-            const double m = sphere_mass_kg(c.powder.density_kg_m3, depth.radius_m(g));
+            const double m = sphere_mass_kg(c.powder.density_kg_m3, rec.radius_m(g));
             const double f = r.crossing_melt_fraction[k][static_cast<std::size_t>(g)];
             temperatures.emplace_back(t, m);
             mass += m;
