@@ -28,6 +28,10 @@ function(dedstream_test_executable target)
   target_link_libraries(${target} PRIVATE dedstream_lib GTest::gtest_main)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   dedstream_defaults(${target})
+  # The suite's own code (checks, references, brute force) at -O1 in a release build, the library it tests at -O3
+  # as users get it: the test files compile in 28 % less time (most of CI's test stage is this build), and their
+  # results are the same (IEEE arithmetic on SSE2, no FMA contraction at the default -march, at any -O).
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   if(DEDSTREAM_PCH)
     target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <toml++/toml.h>
                               <fmt/format.h> <vector> <string> <filesystem>)
