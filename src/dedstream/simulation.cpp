@@ -6,10 +6,9 @@
 #include <limits>
 #include <string>
 
-#include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
-#include "dedstream/inflow/speed.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/inflow/steady_state.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/flight_law.hpp"
@@ -23,14 +22,13 @@
 
 namespace dedstream {
 
-std::vector<double> caustic_planes_m(const model::Case& c) {
+std::vector<double> caustic_planes_m(const model::Case& c, double spawn_height_m) {
     // From the first plane below the outlet discs (a plane through a tilted
     // disc would see only the grains spawned above it) to the domain depth.
     const double step = c.observe.caustic_step_m;
     if (!(step > 0.0)) return {};  // no caustic
-    const double lowest_spawn = inflow::spawn_height_m(c.nozzle);
     std::vector<double> planes;
-    for (auto k = static_cast<std::int64_t>(std::floor(lowest_spawn / step)) + 1;; ++k) {
+    for (auto k = static_cast<std::int64_t>(std::floor(spawn_height_m / step)) + 1;; ++k) {
         const double z = static_cast<double>(k) * step;
         if (z > c.domain.depth_m * (1.0 + 1e-12)) break;
         planes.push_back(std::min(z, c.domain.depth_m));
@@ -38,18 +36,22 @@ std::vector<double> caustic_planes_m(const model::Case& c) {
     return planes;
 }
 
+std::vector<double> caustic_planes_m(const model::Case& c) {
+    return caustic_planes_m(c, inflow::spawn_height_m(c.nozzle));
+}
+
 namespace {
 
-observe::StreamReportSettings report_settings(const model::Case& c, double rate_per_s, bool keep_crossings,
-                                              bool keep_influence) {
+observe::StreamReportSettings report_settings(const model::Case& c, const inflow::ResolvedStream& stream,
+                                              bool keep_crossings, bool keep_influence) {
     observe::StreamReportSettings s;
     s.standoffs_m = c.domain.standoffs_m;
-    s.caustic_planes_m = caustic_planes_m(c);
+    s.caustic_planes_m = caustic_planes_m(c, stream.spawn_height_m);
     s.work_plane.melt_pool_diameters_m = c.observe.melt_pool_diameters_m;
     s.work_plane.profile_bin_m = c.observe.profile_bin_m;
-    s.work_plane.insertion_rate_per_s = rate_per_s;
+    s.work_plane.insertion_rate_per_s = stream.insertion_rate_per_s;
     s.work_plane.keep_influence = keep_influence;
-    s.flight_time_s = inflow::steady_state_flight_time_s(c);
+    s.flight_time_s = stream.flight_time_s;
     s.density_kg_m3 = c.powder.density_kg_m3;
     s.keep_crossings = keep_crossings;
     s.split_by_collision = c.observe.split_by_collision;
@@ -65,9 +67,13 @@ std::vector<observe::PairedDifference> paired(const std::vector<observe::PlaneRe
     return out;
 }
 
-// The same inflow without contacts, for the collision effect.
-RunResult::CollisionEffect collision_effect(const model::Case& c, const RunResult& with,
-                                            const inflow::GrainSupply& supply, const RunOptions& options) {
+RunResult run_resolved(const model::Case& c, const inflow::ResolvedStream& stream, const RunOptions& options);
+
+// The same inflow without contacts, for the collision effect: the twin's
+// case differs in contacts and outputs alone, so it reads the same stream.
+RunResult::CollisionEffect collision_effect(const model::Case& c, const inflow::ResolvedStream& stream,
+                                            const RunResult& with, const inflow::GrainSupply& supply,
+                                            const RunOptions& options) {
     model::Case twin = c;
     twin.contact.enabled = false;
     twin.observe.collision_effect = false;
@@ -79,7 +85,7 @@ RunResult::CollisionEffect collision_effect(const model::Case& c, const RunResul
     o.keep_influence = true;
     o.engine = options.engine;
     RunResult::CollisionEffect e;
-    e.without_contacts = run_case(twin, o).stream;
+    e.without_contacts = run_resolved(twin, stream, o).stream;
     e.work_plane = paired(with.stream.work_plane, e.without_contacts.work_plane);
     e.steady_state = paired(with.stream.steady_state.work_plane, e.without_contacts.steady_state.work_plane);
     return e;
@@ -101,9 +107,10 @@ std::vector<double> size_class_edges_m(const model::Case& c) {
 // ratios at the outlets: powder over carrier-gas mass flow, and momentum flux
 // (the powder's mass-weighted mean speed). A mono powder's grains all leave
 // at one speed; a distribution's are summed by the size classes' tally.
-void launch_speeds(const model::Case& c, const observe::SizeClassTally* tally, RunResult& r) {
-    const double v_gas = inflow::carrier_gas_speed_m_s(c.nozzle, c.process);
-    double mean_speed = inflow::grain_speed_m_s(c, c.powder.radius_m), mass_mean_speed = mean_speed;
+void launch_speeds(const model::Case& c, const inflow::LaunchSpeeds& speeds, const observe::SizeClassTally* tally,
+                   RunResult& r) {
+    const double v_gas = speeds.carrier_gas_m_s();
+    double mean_speed = speeds.of_radius_m_s(c.powder.radius_m), mass_mean_speed = mean_speed;
     if (tally) {
         double n = 0, speed = 0, cubed = 0, cubed_speed = 0;
         for (std::size_t k = 0; k < tally->classes(); ++k) {
@@ -122,7 +129,8 @@ void launch_speeds(const model::Case& c, const observe::SizeClassTally* tally, R
     r.coupling.momentum_ratio = c.process.deposition_rate_kg_s * mass_mean_speed / (gas_mass_flow * v_gas);
 }
 
-std::vector<SizeClassResult> size_class_results(const model::Case& c, const observe::SizeClassTally& tally,
+std::vector<SizeClassResult> size_class_results(const model::Case& c, double carrier_gas_m_s,
+                                                const observe::SizeClassTally& tally,
                                                 const observe::CollidedFraction& fractions) {
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     double all_cubed = 0.0;
@@ -154,9 +162,8 @@ std::vector<SizeClassResult> size_class_results(const model::Case& c, const obse
         }
         r.mean_rebound_deg = tally.mean_rebound_deg(k);
         r.rebounds = tally.rebounds(k);
-        r.mean_slip_ratio = r.grains > 0
-                                ? tally.speed_sum_m_s(k) / (n * inflow::carrier_gas_speed_m_s(c.nozzle, c.process))
-                                : std::numeric_limits<double>::quiet_NaN();
+        r.mean_slip_ratio =
+            r.grains > 0 ? tally.speed_sum_m_s(k) / (n * carrier_gas_m_s) : std::numeric_limits<double>::quiet_NaN();
         out.push_back(r);
     }
     return out;
@@ -181,7 +188,8 @@ namespace {
 // any (a stream that never stops), else all; T = their count / N_dot, with
 // N_dot the case's insertion rate, or a supplied inflow's own, (G - 1) / the
 // span of its entry times.
-observe::CameraImage camera_image(const model::Case& c, const observe::CameraRecorder& camera, bool supplied) {
+observe::CameraImage camera_image(const model::Case& c, const inflow::ResolvedStream& stream,
+                                  const observe::CameraRecorder& camera, bool supplied) {
     const auto& entries = camera.entry_times();
     double first = std::numeric_limits<double>::infinity(), last = -first;
     for (const auto& [grain, t] : entries) {
@@ -191,8 +199,8 @@ observe::CameraImage camera_image(const model::Case& c, const observe::CameraRec
     const double rate =
         supplied ? (entries.size() > 1 && last > first ? static_cast<double>(entries.size() - 1) / (last - first)
                                                        : std::numeric_limits<double>::quiet_NaN())
-                 : inflow::insertion_rate_per_s(c.powder, c.process);
-    const inflow::SteadyWindow window = inflow::steady_state_window(inflow::steady_state_flight_time_s(c), first, last);
+                 : stream.insertion_rate_per_s;
+    const inflow::SteadyWindow window = inflow::steady_state_window(stream.flight_time_s, first, last);
     std::vector<std::int64_t> imaged, all;
     for (const auto& [grain, t] : entries) {
         all.push_back(grain);
@@ -203,7 +211,7 @@ observe::CameraImage camera_image(const model::Case& c, const observe::CameraRec
     const double window_s = static_cast<double>(imaged.size()) / rate;
     observe::CameraImage image = camera.render(observe::camera_grid_of(c), c.observe.camera_extinction,
                                                std::isfinite(window_s) ? window_s : 0.0, imaged);
-    for (double z : caustic_planes_m(c)) image.width14.push_back({z, image.width14_m(z)});
+    for (double z : caustic_planes_m(c, stream.spawn_height_m)) image.width14.push_back({z, image.width14_m(z)});
     return image;
 }
 
@@ -211,9 +219,16 @@ observe::CameraImage camera_image(const model::Case& c, const observe::CameraRec
 
 RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (c.run.slab_grains > 0) return run_in_slabs(c, options);
+    return run_resolved(c, inflow::ResolvedStream(c), options);
+}
+
+namespace {
+
+// One serial run of c, reading its derived quantities from `stream`.
+RunResult run_resolved(const model::Case& c, const inflow::ResolvedStream& stream, const RunOptions& options) {
     observe::ObserverList observers;
     observe::ContactLog log;
-    inflow::SourceSupply own_supply(c);
+    inflow::SourceSupply own_supply(c, stream);
     inflow::GrainSupply& supply = options.supply ? *options.supply : own_supply;
     const std::int64_t grains = supply.total();
     observe::CollidedFraction fractions(c.domain.standoffs_m, grains);
@@ -221,10 +236,9 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     observe::SizeClassTally classes(size_class_edges_m(c), grains);
     const bool by_class = !classes.edges_m().empty();
     if (by_class) observers.add(classes);
-    std::vector<double> watched = caustic_planes_m(c);
+    std::vector<double> watched = caustic_planes_m(c, stream.spawn_height_m);
     watched.insert(watched.end(), c.domain.standoffs_m.begin(), c.domain.standoffs_m.end());
-    observe::TrajectoryRecorder paths(motion::FlightLaw::of(c), grains, watched, gas::drag_law_of(c),
-                                      c.domain.standoffs_m);
+    observe::TrajectoryRecorder paths(stream.law, grains, watched, stream.drag, c.domain.standoffs_m);
     observers.add(fractions);
     observers.add(rebounds);
     if (options.work_plane) observers.add(paths);
@@ -233,12 +247,11 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     if (c.substrate.enabled()) observers.add(substrate);
     const bool with_camera =
         std::find(c.observe.outputs.begin(), c.observe.outputs.end(), "camera") != c.observe.outputs.end();
-    observe::CameraRecorder camera(motion::FlightLaw::of(c), gas::drag_law_of(c));
+    observe::CameraRecorder camera(stream.law, stream.drag);
     if (with_camera) observers.add(camera);
     std::optional<observe::AxialOpticalDepth> beam_depth;
     if (c.laser.enabled()) {
-        beam_depth.emplace(observe::laser_depth_settings(c, inflow::typical_grain_speed_m_s(c)),
-                           motion::FlightLaw::of(c), gas::drag_law_of(c));
+        beam_depth.emplace(observe::laser_depth_settings(c, stream.speeds.typical_m_s()), stream.law, stream.drag);
         observers.add(*beam_depth);
     }
     for (observe::Observer* o : options.observers) observers.add(*o);
@@ -247,7 +260,7 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     engines::Engine* engine = options.engine ? options.engine : own_engine.get();
     const auto start = std::chrono::steady_clock::now();
     RunResult r;
-    r.stats = engine->run(c, supply, observers, options.progress);
+    r.stats = engine->run(c, stream, supply, observers, options.progress);
 
     r.case_ = c;
     r.engine = engine->name();
@@ -264,19 +277,18 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     r.contacts = rebounds.count() / 2;
     r.mean_rebound_deg = rebounds.mean_deg();
     r.rebound_standard_error_deg = detail::mean_standard_error(rebounds.angles_deg(), r.contacts);
-    r.grain_speed_m_s = inflow::typical_grain_speed_m_s(c);
-    r.insertion_rate_per_s = inflow::insertion_rate_per_s(c.powder, c.process);
+    r.grain_speed_m_s = stream.speeds.typical_m_s();
+    r.insertion_rate_per_s = stream.insertion_rate_per_s;
     r.contacts_ended_by_exit = rebounds.ended_by_exit();
     r.contact_log = log.take();
-    if (by_class) r.size_classes = size_class_results(c, classes, fractions);
-    launch_speeds(c, by_class ? &classes : nullptr, r);
+    if (by_class) r.size_classes = size_class_results(c, stream.speeds.carrier_gas_m_s(), classes, fractions);
+    launch_speeds(c, stream.speeds, by_class ? &classes : nullptr, r);
     if (c.substrate.enabled()) r.substrate = substrate.report();
-    if (with_camera) r.camera = camera_image(c, camera, options.supply != nullptr);
+    if (with_camera) r.camera = camera_image(c, stream, camera, options.supply != nullptr);
     if (beam_depth) {
         beam_depth->finish(G / r.insertion_rate_per_s);
-        r.laser =
-            observe::make_laser_report(c, *beam_depth, gas::drag_law_of(c),
-                                       by_class ? &classes.grain_classes() : nullptr, by_class ? classes.classes() : 0);
+        r.laser = observe::make_laser_report(c, *beam_depth, stream.drag, by_class ? &classes.grain_classes() : nullptr,
+                                             by_class ? classes.classes() : 0);
     }
     if (!options.work_plane) {
         r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -285,7 +297,7 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     paths.finish();
     const bool twin = c.observe.collision_effect && c.contact.enabled;
     observe::StreamReportSettings settings =
-        report_settings(c, r.insertion_rate_per_s, options.keep_crossings, twin || options.keep_influence);
+        report_settings(c, stream, options.keep_crossings, twin || options.keep_influence);
     if (by_class) {
         settings.grain_class = &classes.grain_classes();
         settings.classes = classes.classes();
@@ -299,9 +311,11 @@ RunResult run_case(const model::Case& c, const RunOptions& options) {
     r.stream = observe::make_stream_report(paths, fractions, settings);
     for (std::size_t k = 0; k < r.size_classes.size() && k < r.stream.class_work_plane.size(); ++k)
         r.size_classes[k].work_plane = r.stream.class_work_plane[k];
-    if (twin) r.collision_effect = collision_effect(c, r, supply, options);
+    if (twin) r.collision_effect = collision_effect(c, stream, r, supply, options);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
 }
+
+}  // namespace
 
 }  // namespace dedstream

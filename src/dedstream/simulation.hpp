@@ -131,7 +131,9 @@ double mean_standard_error(const std::vector<double>& values, std::int64_t sampl
 }  // namespace detail
 
 // The caustic's planes: every observe.caustic_step_mm from the first plane
-// below the outlet discs to the domain depth.
+// below the outlet discs (the highest spawn point, spawn_height_m above
+// z = 0: a run's inflow::ResolvedStream holds it) to the domain depth.
+std::vector<double> caustic_planes_m(const model::Case& c, double spawn_height_m);
 std::vector<double> caustic_planes_m(const model::Case& c);
 
 }  // namespace dedstream

@@ -19,7 +19,6 @@
 #include "dedstream/core/input_error.hpp"
 #include "dedstream/core/parallel.hpp"
 #include "dedstream/core/sphere.hpp"
-#include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/entry_times.hpp"
 #include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
@@ -142,8 +141,8 @@ private:
     std::int64_t from_, to_;
 };
 
-SlabRecord run_one_slab(const model::Case& c, const Slab& slab, const inflow::InflowSource& start,
-                        engines::ProgressSink* progress) {
+SlabRecord run_one_slab(const model::Case& c, const inflow::ResolvedStream& stream, const Slab& slab,
+                        const inflow::InflowSource& start, engines::ProgressSink* progress) {
     const auto began = std::chrono::steady_clock::now();
     model::Case own = c;
     own.run.slab_grains = 0;
@@ -153,15 +152,14 @@ SlabRecord run_one_slab(const model::Case& c, const Slab& slab, const inflow::In
     const std::int64_t from = slab.first - slab.simulated_first, to = slab.last - slab.simulated_first;
     observe::ObserverList observers;
     observe::CollidedFraction fractions(c.domain.standoffs_m, n);
-    observe::TrajectoryRecorder paths(motion::FlightLaw::of(own), n, c.domain.standoffs_m, gas::drag_law_of(own),
-                                      c.domain.standoffs_m);
+    observe::TrajectoryRecorder paths(stream.law, n, c.domain.standoffs_m, stream.drag, c.domain.standoffs_m);
     SlabTally tally(from, to);
     observers.add(fractions);
     observers.add(paths);
     observers.add(tally);
     const std::unique_ptr<engines::Engine> engine = engines::make_engine(own.run.engine);
     SlabRecord r;
-    r.stats = engine->run(own, supply, observers, progress);
+    r.stats = engine->run(own, stream, supply, observers, progress);
     paths.finish();
     r.first = slab.first;
     const auto m = static_cast<std::size_t>(to - from);
@@ -232,7 +230,9 @@ std::vector<SlabRecord> run_slabs(const model::Case& c, const SlabPlan& plan, co
     for (std::size_t i = 1; i < which.size(); ++i)
         if (plan.slabs[which[i]].simulated_first < plan.slabs[which[i - 1]].simulated_first)
             throw std::logic_error("run_slabs: the slabs out of order");
-    inflow::InflowSource pass(c);
+    // One stream for every slab: a slab's case differs from c in its grain count alone.
+    const inflow::ResolvedStream stream(c);
+    inflow::InflowSource pass(c, stream);
     std::mutex pass_mutex;
     std::size_t next = 0;
     std::vector<SlabRecord> records(which.size());
@@ -256,7 +256,7 @@ std::vector<SlabRecord> run_slabs(const model::Case& c, const SlabPlan& plan, co
             }
             try {
                 SlabProgress::Sink sink(all, i);
-                records[i] = run_one_slab(c, plan.slabs[which[i]], *start, progress ? &sink : nullptr);
+                records[i] = run_one_slab(c, stream, plan.slabs[which[i]], *start, progress ? &sink : nullptr);
                 start.reset();
                 all.update(i, 1.0, records[i].stats.simulated_s);
                 if (done) {
@@ -348,6 +348,7 @@ RunResult merge_slabs(const model::Case& c, const SlabPlan& plan, const std::vec
     settings.melt_pool_diameters_m = c.observe.melt_pool_diameters_m;
     settings.profile_bin_m = c.observe.profile_bin_m;
     settings.insertion_rate_per_s = inflow::insertion_rate_per_s(c.powder, c.process);
+    const inflow::LaunchSpeeds speeds(c);
     for (std::size_t p = 0; p < planes; ++p) {
         const double f = n > 0 ? static_cast<double>(collided[p]) / nd : nan;
         const double se = n > 0 ? std::sqrt(2.0 * f * (1.0 - f) / nd) : nan;
@@ -370,13 +371,13 @@ RunResult merge_slabs(const model::Case& c, const SlabPlan& plan, const std::vec
         return sum / static_cast<double>(angles.size());
     }();
     r.rebound_standard_error_deg = detail::mean_standard_error(angles, r.contacts);
-    r.grain_speed_m_s = inflow::typical_grain_speed_m_s(c);
+    r.grain_speed_m_s = speeds.typical_m_s();
     r.insertion_rate_per_s = settings.insertion_rate_per_s;
     // Launch speeds and coupling as a serial run gives them (a mono powder: its one speed; else the measured grains').
     const bool mono = model::SizeDistribution::of(c.powder).is_mono();
-    const double mean_speed = mono ? inflow::grain_speed_m_s(c, c.powder.radius_m) : (n > 0 ? speed / nd : nan);
+    const double mean_speed = mono ? speeds.of_radius_m_s(c.powder.radius_m) : (n > 0 ? speed / nd : nan);
     const double mass_mean_speed = mono ? mean_speed : (cubed > 0 ? cubed_speed / cubed : nan);
-    const double v_gas = inflow::carrier_gas_speed_m_s(c.nozzle, c.process);
+    const double v_gas = speeds.carrier_gas_m_s();
     r.carrier_gas_speed_m_s = v_gas;
     r.mean_slip_ratio = mean_speed / v_gas;
     const double gas_mass_flow = c.gas.density_kg_m3 * c.process.carrier_gas_m3_s;

@@ -20,6 +20,7 @@
 #include "dedstream/engines/fast_engine.hpp"
 #include "dedstream/engines/grid_time.hpp"
 #include "dedstream/gas/gas_model.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/model/presets.hpp"
 #include "dedstream/simulation.hpp"
 #include "paired_runs.hpp"
@@ -103,7 +104,7 @@ RunResult run_checking_no_contact_is_missed(const model::Case& c, long* pairs_ch
     o.work_plane = false;
     const RunResult r = run_case(c, o);
     EXPECT_GT(r.contacts, 30);
-    const auto law = gas::drag_law_of(c);
+    const auto law = inflow::ResolvedStream(c).drag;
     const double dt = contact::time_step_s(c);
     const double A = 4.0 * law->acceleration_bound();  // generous: two grains, and a factor 2 more
 
@@ -327,7 +328,7 @@ TEST(FastEngineGas, TheEngineCountsItsWork) {
     const engines::EngineWork w = run_case(one, o).stats.work;
     ASSERT_EQ(log.flights.at(0).size(), 1u);
     const FlightLog::Anchor& a = log.flights.at(0).front();
-    const auto law = gas::drag_law_of(one);
+    const auto law = inflow::ResolvedStream(one).drag;
     const engines::DomainBox box = engines::domain_box_of(one);
     std::int64_t pieces = 0;
     law->walk(a.t, a.x, a.v, log.radius.at(0), [&](const motion::DragPiece& p) {

@@ -128,7 +128,8 @@ TEST(JetsFlow, TheStagnationFlowAboveTheWorkPieceIsContinuous) {
     model::Case c = model::default_case();
     c.gas.model = model::GasModel::jets;
     c.substrate.standoff_m = 13e-3;
-    const auto flow = gas::jets_flow_of(c);
+    const auto flow =
+        gas::jets_flow_of(c, inflow::carrier_gas_speed_m_s(c.nozzle, c.process), inflow::outlet_frames(c.nozzle));
     ASSERT_TRUE(flow->impingement());
     const gas::Impingement& w = *flow->impingement();
     EXPECT_NEAR(w.height_m, gas::combined_half_width_m(*flow, 13e-3), 1e-15) << "the default H";
@@ -153,7 +154,9 @@ TEST(JetsFlow, TheStagnationFlowAboveTheWorkPieceIsContinuous) {
     EXPECT_NEAR(flow->velocity(near).x, w.axis_speed_m_s * 1e-6 / (2 * w.height_m), 1e-9);
     // Without a work piece the jets are free.
     c.substrate.standoff_m = 0;
-    EXPECT_FALSE(gas::jets_flow_of(c)->impingement());
+    EXPECT_FALSE(
+        gas::jets_flow_of(c, inflow::carrier_gas_speed_m_s(c.nozzle, c.process), inflow::outlet_frames(c.nozzle))
+            ->impingement());
 }
 
 // One jet per outlet, from its centre along its axis at the carrier gas's
@@ -161,7 +164,8 @@ TEST(JetsFlow, TheStagnationFlowAboveTheWorkPieceIsContinuous) {
 // axis, at its flow over its nozzle's area.
 TEST(JetsFlow, OneJetPerOutletAtTheCarrierGasSpeed) {
     model::Case c = model::default_case();
-    const auto jets = gas::jets_of(c);
+    const auto jets =
+        gas::jets_of(c, inflow::carrier_gas_speed_m_s(c.nozzle, c.process), inflow::outlet_frames(c.nozzle));
     const auto outlets = inflow::outlet_frames(c.nozzle);
     ASSERT_EQ(jets.size(), 4u);
     ASSERT_EQ(outlets.size(), 4u);
@@ -175,7 +179,8 @@ TEST(JetsFlow, OneJetPerOutletAtTheCarrierGasSpeed) {
     }
     c.gas.shield_m3_s = 5.0 / 60000.0;
     c.gas.shield_diameter_m = 6e-3;
-    const auto with_shield = gas::jets_of(c);
+    const auto with_shield =
+        gas::jets_of(c, inflow::carrier_gas_speed_m_s(c.nozzle, c.process), inflow::outlet_frames(c.nozzle));
     ASSERT_EQ(with_shield.size(), 5u);
     const gas::RoundJet& shield = with_shield.back();
     EXPECT_NEAR(shield.exit_speed_m_s, (5.0 / 60000.0) / (M_PI * 0.25 * 36e-6), 1e-12);  // 2.947 m/s

@@ -48,7 +48,7 @@ TEST(SteadyState, FlightTimeIsTheSlowestUndeflectedFlight) {
     EXPECT_GT(steady_state_flight_time_s(with({"process.dispersion=strong"})), want);
     EXPECT_GT(steady_state_flight_time_s(with({"process.speed_model=size-dependent", "powder.radius_um=75"})), want);
     // To a shallower plane: shorter.
-    EXPECT_LT(longest_flight_time_s(c, 13e-3), want);
+    EXPECT_LT(longest_flight_time_s(c, LaunchSpeeds(c), 13e-3), want);
 }
 
 // A hand-built schedule: entries at t = 0, 1, ..., 9 (exact in binary), T_f = 2: the window is [2, 7].

@@ -15,6 +15,7 @@
 #include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/grain_supply.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/inflow/steady_state.hpp"
 #include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
@@ -203,7 +204,7 @@ TEST(Camera, ASuppliedInflowStandsForItsOwnRate) {
 class BruteCamera final : public Observer {
 public:
     BruteCamera(const model::Case& c, double dt)
-        : law_(motion::FlightLaw::of(c)), drag_(gas::drag_law_of(c)), dt_(dt) {}
+        : law_(motion::FlightLaw::of(c)), drag_(inflow::ResolvedStream(c).drag), dt_(dt) {}
     void on_grain_inserted(std::int64_t g, double, const Vec3&, const Vec3&, double r) override { radius_[g] = r; }
     void on_free_flight(std::int64_t g, double t, const Vec3& x, const Vec3& v) override {
         close(g, t);

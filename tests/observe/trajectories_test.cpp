@@ -11,6 +11,7 @@
 #include "dedstream/core/parallel.hpp"
 #include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/io/case_file.hpp"
 #include "dedstream/simulation.hpp"
 
@@ -390,7 +391,7 @@ std::vector<double> watched_planes(const model::Case& c) {
 TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSearchedOnes) {
     const model::Case c = jets_with_contacts(500);
     const std::vector<double> planes = watched_planes(c);
-    TrajectoryRecorder rec(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+    TrajectoryRecorder rec(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                            c.domain.standoffs_m);
     RunOptions o;
     o.work_plane = false;
@@ -447,9 +448,9 @@ TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSearchedOnes) {
 TEST(Trajectories, UnderDragTheKeptCrossingsAreTheSameOnOneThreadAndOnTwo) {
     const model::Case c = jets_with_contacts(300);
     const std::vector<double> planes = watched_planes(c);
-    TrajectoryRecorder one(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+    TrajectoryRecorder one(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                            c.domain.standoffs_m);
-    TrajectoryRecorder two(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+    TrajectoryRecorder two(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                            c.domain.standoffs_m);
     RunOptions o;
     o.work_plane = false;
@@ -492,7 +493,7 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
     io::apply_override(t, "gas.velocity_m_s=[0.0, 0.0, 6.0]");
     const model::Case c = io::build_case(t);
     const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3, 6.5e-3};
-    TrajectoryRecorder rec(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
+    TrajectoryRecorder rec(motion::FlightLaw::of(c), 2, planes, inflow::ResolvedStream(c).drag, {5e-3});
     fly_through_a_contact(rec, 3e-3);
     ASSERT_FALSE(rec.paths_integrated());
     // The partial drift from the onset (z = 4.9995 mm) to the first step.
@@ -530,9 +531,9 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
 TEST(Trajectories, UnderDragTheBackgroundWalkGivesTheSameCrossings) {
     const model::Case c = jets_with_contacts(400);
     const std::vector<double> planes = watched_planes(c);
-    TrajectoryRecorder background(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+    TrajectoryRecorder background(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                                   c.domain.standoffs_m);
-    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), c.powder.grains, planes, gas::drag_law_of(c),
+    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                                  c.domain.standoffs_m);
     background.walk_in_background(true);
     at_finish.walk_in_background(false);
@@ -583,8 +584,8 @@ TEST(Trajectories, UnderDragTheBackgroundWalkFindsTheOnsetAsFinishDoes) {
         rec.on_grain_left(0, 3e-3, {}, {});
         rec.finish();
     };
-    TrajectoryRecorder background(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
-    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), 2, planes, gas::drag_law_of(c), {5e-3});
+    TrajectoryRecorder background(motion::FlightLaw::of(c), 2, planes, inflow::ResolvedStream(c).drag, {5e-3});
+    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), 2, planes, inflow::ResolvedStream(c).drag, {5e-3});
     background.walk_in_background(true);
     at_finish.walk_in_background(false);
     feed(background, true);

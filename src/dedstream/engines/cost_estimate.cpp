@@ -82,8 +82,8 @@ std::string bytes_text(double b) {
 
 // The slowest undeflected flight from the top of the box to its bottom:
 // L = v_z t + g t^2 / 2 with the outlets' axial speed.
-double crossing_time_s(const model::Case& c) {
-    const double vz = inflow::slowest_grain_speed_m_s(c) * std::cos(inflow::max_inclination_rad(c.nozzle));
+double crossing_time_s(const model::Case& c, const inflow::LaunchSpeeds& speeds) {
+    const double vz = speeds.slowest_m_s() * std::cos(inflow::max_inclination_rad(c.nozzle));
     const double length =
         c.domain.depth_m + inflow::inlet_margin_m(c.nozzle, model::SizeDistribution::of(c.powder).max_radius_m());
     const double g = standard_gravity_m_s2;
@@ -92,10 +92,10 @@ double crossing_time_s(const model::Case& c) {
 
 // The longest simulated time T at which 4 ulps of g T^2 / 2 + drift T + box
 // stay within a millionth of a diameter: the root of a quadratic in T.
-double precision_limit_s(const model::Case& c) {
+double precision_limit_s(const model::Case& c, const inflow::LaunchSpeeds& speeds) {
     const double allowed = max_frame_roundoff_diameters * 2.0 * model::SizeDistribution::of(c.powder).min_radius_m() /
                            (frame_roundoff_ulps * std::numeric_limits<double>::epsilon());
-    const double drift = inflow::typical_grain_speed_m_s(c) * std::cos(c.nozzle.inclination_rad);
+    const double drift = speeds.typical_m_s() * std::cos(c.nozzle.inclination_rad);
     const double extent = c.domain.depth_m + c.domain.half_width_m;
     const double room = std::max(allowed - extent, 0.0);
     const double a = 0.5 * standard_gravity_m_s2;
@@ -107,9 +107,9 @@ double precision_limit_s(const model::Case& c) {
 // grain flies from its outlet across the axis, and gravity speeds it up
 // against the cells' drift.
 // The cells are sized for the largest grain (a size distribution's r_max).
-double fast_events_per_grain(const model::Case& c, double crossing_s) {
+double fast_events_per_grain(const model::Case& c, const inflow::LaunchSpeeds& speeds, double crossing_s) {
     const double d = 2.0 * model::SizeDistribution::of(c.powder).max_radius_m();
-    const double v = inflow::typical_grain_speed_m_s(c);
+    const double v = speeds.typical_m_s();
     const double head =
         c.nozzle.kind == model::NozzleKind::annular ? c.nozzle.annulus_outer_m : c.nozzle.radial_offset_m;
     const double sideways = 2.0 * head + v * std::sin(c.process.dispersion_rad) * crossing_s;
@@ -132,13 +132,13 @@ double fast_events_per_grain(const model::Case& c, double crossing_s) {
 // contacts from 0.05 to 1.1 contacts per grain (discrete), 0.83 of the ring's
 // 3.2 per grain.
 
-double expected_contacts(const model::Case& c, double grains) {
+double expected_contacts(const model::Case& c, const inflow::LaunchSpeeds& speeds, double grains) {
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     const double r1 = sizes.number_mean([](double r) { return r; });
     const double r2 = sizes.number_mean([](double r) { return r * r; });
     const double sigma = pi * (2.0 * r2 + 2.0 * r1 * r1);
     const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
-    const double v = inflow::typical_grain_speed_m_s(c);
+    const double v = speeds.typical_m_s();
     const double theta = c.nozzle.inclination_rad;
     const double path = std::min(inflow::focus_depth_m(c.nozzle), c.domain.depth_m) / std::max(std::cos(theta), 1e-3);
     const bool ring = c.nozzle.kind == model::NozzleKind::annular;
@@ -163,12 +163,12 @@ double expected_contacts(const model::Case& c, double grains) {
 // grains from opposite outlets, 2 v sin(theta), whose normal part is smaller
 // in oblique impacts: a Hertz duration goes as v_n^(-1/5), whose mean over
 // impact parameters (b^2 uniform) is that of v_n = 0.9^5 v_rel. Over the step.
-double steps_per_contact(const model::Case& c, double timestep_s) {
+double steps_per_contact(const model::Case& c, const inflow::LaunchSpeeds& speeds, double timestep_s) {
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     const double r = sizes.number_mean([](double x) { return x; });
     const double m = c.powder.density_kg_m3 * 4.0 / 3.0 * pi * r * r * r;
     const contact::ContactLaw law = contact::make_contact_law(c);
-    const double v_rel = 2.0 * inflow::typical_grain_speed_m_s(c) * std::max(std::sin(c.nozzle.inclination_rad), 0.05);
+    const double v_rel = 2.0 * speeds.typical_m_s() * std::max(std::sin(c.nozzle.inclination_rad), 0.05);
     const double oblique = std::pow(0.9, 5.0);
     return law.contact_duration_s(contact::PairGrains{r, r, m, m}, oblique * v_rel) / timestep_s;
 }
@@ -219,18 +219,20 @@ RunDemand demand_of_case(const model::Case& c) {
 CostEstimate estimate_cost(const model::Case& c, const RunDemand& d, bool keep_contacts) {
     CostEstimate e;
     const double G = static_cast<double>(d.grains);
+    const inflow::LaunchSpeeds speeds(c);
     e.timestep_s = contact::time_step_s(c);
-    e.crossing_s = crossing_time_s(c);
+    e.crossing_s = crossing_time_s(c, speeds);
     e.end_s = d.last_entry_s + e.crossing_s;
     e.grid_steps = e.end_s / e.timestep_s;
     const double rate = d.last_entry_s > 0.0 ? G / d.last_entry_s : std::numeric_limits<double>::infinity();
     e.grains_in_flight = std::min(G, rate * e.crossing_s + 1.0);
-    e.contacts = expected_contacts(c, G);
-    const double contact_grain_steps = e.contacts * 2.0 * (steps_per_contact(c, e.timestep_s) + 1.0);
-    e.precision_limit_s = precision_limit_s(c);
+    e.contacts = expected_contacts(c, speeds, G);
+    const double contact_grain_steps = e.contacts * 2.0 * (steps_per_contact(c, speeds, e.timestep_s) + 1.0);
+    e.precision_limit_s = precision_limit_s(c, speeds);
     if (c.run.engine == model::EngineKind::fast) {
         // ... and one event per step of its contact stepper: contacts rarely overlap in time.
-        e.events = G * fast_events_per_grain(c, e.crossing_s) + std::min(e.grid_steps, 0.5 * contact_grain_steps);
+        e.events =
+            G * fast_events_per_grain(c, speeds, e.crossing_s) + std::min(e.grid_steps, 0.5 * contact_grain_steps);
         e.grain_steps = contact_grain_steps;
         e.seconds = e.events * seconds_per_event + e.grain_steps * seconds_per_fast_grain_step;
         if (c.gas.model != model::GasModel::none) e.seconds += G * seconds_per_grain_under_drag;

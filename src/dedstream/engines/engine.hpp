@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dedstream/inflow/grain_supply.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/observe/events.hpp"
 
@@ -50,12 +51,19 @@ class Engine {
 public:
     virtual ~Engine() = default;
     virtual std::string name() const = 0;
-    // Runs the case with grains from `supply` (normally the case's own inflow).
-    virtual RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
-                         ProgressSink* progress) = 0;
+    // Runs the case with grains from `supply` (normally the case's own
+    // inflow), reading the case's derived quantities from `stream` (resolved
+    // once by run_case, for the engine and the observers alike).
+    virtual RunStats run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& supply,
+                         observe::Observer& observer, ProgressSink* progress) = 0;
+    RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
+                 ProgressSink* progress) {
+        return run(c, inflow::ResolvedStream(c), supply, observer, progress);
+    }
     RunStats run(const model::Case& c, observe::Observer& observer, ProgressSink* progress) {
-        inflow::SourceSupply supply(c);
-        return run(c, supply, observer, progress);
+        const inflow::ResolvedStream stream(c);
+        inflow::SourceSupply supply(c, stream);
+        return run(c, stream, supply, observer, progress);
     }
 };
 

@@ -15,7 +15,7 @@
 #include "dedstream/engines/time_stepper.hpp"
 #include "dedstream/gas/gas_model.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
-#include "dedstream/inflow/speed.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/flight_law.hpp"
 
@@ -26,9 +26,10 @@ namespace {
 enum class GrainState : std::uint8_t { pending, free, stepped, gone };
 
 // A generous estimate of the grains in flight at once, to size the hash table.
-std::size_t expected_in_flight(const model::Case& c, double speed) {
+std::size_t expected_in_flight(const model::Case& c, const inflow::ResolvedStream& stream) {
+    const double speed = stream.speeds.slowest_m_s();
     const double crossing = c.domain.depth_m / std::max(speed * std::cos(c.nozzle.inclination_rad), 1e-3);
-    const double rate = inflow::insertion_rate_per_s(c.powder, c.process);
+    const double rate = stream.insertion_rate_per_s;
     return static_cast<std::size_t>(std::min<double>(static_cast<double>(c.powder.grains), 2.0 * rate * crossing)) + 1;
 }
 
@@ -39,8 +40,8 @@ std::size_t expected_in_flight(const model::Case& c, double speed) {
 // The velocity the cells move at through the lab: the streams' common
 // velocity at the outlets, their axial part (the outlets' lateral parts
 // cancel). Any value is correct; this one makes grains cross few walls.
-Vec3 stream_drift(const model::Case& c) {
-    return Vec3{0.0, 0.0, inflow::typical_grain_speed_m_s(c) * std::cos(c.nozzle.inclination_rad)};
+Vec3 stream_drift(const model::Case& c, const inflow::ResolvedStream& stream) {
+    return Vec3{0.0, 0.0, stream.speeds.typical_m_s() * std::cos(c.nozzle.inclination_rad)};
 }
 
 Vec3 cell_edges_in_diameters(const FastEngineTuning& t, bool drag) {
@@ -50,13 +51,13 @@ Vec3 cell_edges_in_diameters(const FastEngineTuning& t, bool drag) {
 
 class FastRun {
 public:
-    FastRun(const model::Case& c, const FastEngineTuning& tuning, inflow::GrainSupply& supply,
-            observe::Observer& observer, ProgressSink* progress)
+    FastRun(const model::Case& c, const inflow::ResolvedStream& stream, const FastEngineTuning& tuning,
+            inflow::GrainSupply& supply, observe::Observer& observer, ProgressSink* progress)
         : case_(c),
           observer_(observer),
           progress_(progress),
-          law_(motion::FlightLaw::of(c)),
-          drag_(gas::drag_law_of(c)),
+          law_(stream.law),
+          drag_(stream.drag),
           config_(stepper_config(c, drag_)),
           dt_(config_.timestep_s),
           box_(domain_box_of(c)),
@@ -64,9 +65,8 @@ public:
           stepper_(config_, observer),
           grid_(cell_edges_in_diameters(tuning, drag_ != nullptr) *
                     (2.0 * model::SizeDistribution::of(c.powder).max_radius_m()),
-                tuning.drift_m_s.value_or(stream_drift(c)),
-                2 * std::min<std::size_t>(expected_in_flight(c, inflow::slowest_grain_speed_m_s(c)),
-                                          static_cast<std::size_t>(supply.total())),
+                tuning.drift_m_s.value_or(stream_drift(c, stream)),
+                2 * std::min<std::size_t>(expected_in_flight(c, stream), static_cast<std::size_t>(supply.total())),
                 static_cast<std::size_t>(supply.total())),
           queue_(64.0 * config_.timestep_s),
           total_(supply.total()),
@@ -739,11 +739,11 @@ std::size_t FastEngine::bytes_per_grain() {
            sizeof(std::int64_t) + DriftingGrid::bytes_per_grain;
 }
 
-RunStats FastEngine::run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
-                         ProgressSink* progress) {
+RunStats FastEngine::run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& supply,
+                         observe::Observer& observer, ProgressSink* progress) {
     if (supply.total() >= (std::int64_t{1} << 29))  // the event queue packs two grain ids into 58 bits
         throw std::invalid_argument("fast engine: at most 2^29 grains per run");
-    FastRun run(c, tuning_, supply, observer, progress);
+    FastRun run(c, stream, tuning_, supply, observer, progress);
     return run.run();
 }
 

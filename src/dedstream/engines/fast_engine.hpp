@@ -52,8 +52,8 @@ public:
     // per-grain arrays), for the cost estimate.
     static std::size_t bytes_per_grain();
     using Engine::run;
-    RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
-                 ProgressSink* progress) override;
+    RunStats run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& supply,
+                 observe::Observer& observer, ProgressSink* progress) override;
 
 private:
     FastEngineTuning tuning_;

@@ -58,11 +58,11 @@ void report_free_flights(const TimeStepper& stepper, const motion::FlightLaw& la
 
 }  // namespace
 
-RunStats ReferenceEngine::run(const model::Case& c, inflow::GrainSupply& source, observe::Observer& observer,
-                              ProgressSink* progress) {
+RunStats ReferenceEngine::run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& source,
+                              observe::Observer& observer, ProgressSink* progress) {
     RunStats stats;
-    const motion::FlightLaw law = motion::FlightLaw::of(c);
-    const std::shared_ptr<const motion::DragFlightLaw> drag = gas::drag_law_of(c);
+    const motion::FlightLaw& law = stream.law;
+    const std::shared_ptr<const motion::DragFlightLaw>& drag = stream.drag;
     const StepperConfig config = stepper_config(c, drag);
     stats.timestep_s = config.timestep_s;
     TimeStepper stepper(config, observer);

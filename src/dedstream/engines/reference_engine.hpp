@@ -10,8 +10,8 @@ class ReferenceEngine final : public Engine {
 public:
     std::string name() const override { return "reference"; }
     using Engine::run;
-    RunStats run(const model::Case& c, inflow::GrainSupply& supply, observe::Observer& observer,
-                 ProgressSink* progress) override;
+    RunStats run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& supply,
+                 observe::Observer& observer, ProgressSink* progress) override;
 };
 
 }  // namespace dedstream::engines

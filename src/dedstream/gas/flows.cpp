@@ -166,8 +166,9 @@ double combined_half_width_m(const JetsFlow& flow, double z_m) {
     return 0.5 * (lo + hi);
 }
 
-std::shared_ptr<JetsFlow> jets_flow_of(const model::Case& c) {
-    std::vector<RoundJet> jets = jets_of(c);
+std::shared_ptr<JetsFlow> jets_flow_of(const model::Case& c, double carrier_gas_m_s,
+                                       const std::vector<inflow::OutletFrame>& outlets) {
+    std::vector<RoundJet> jets = jets_of(c, carrier_gas_m_s, outlets);
     if (!c.substrate.enabled()) return std::make_shared<JetsFlow>(std::move(jets));
     const JetsFlow free(jets);
     const double s = c.substrate.standoff_m;
@@ -190,12 +191,13 @@ std::shared_ptr<JetsFlow> jets_flow_of(const model::Case& c) {
     return std::make_shared<JetsFlow>(std::move(jets), w);
 }
 
-std::vector<RoundJet> jets_of(const model::Case& c) {
+std::vector<RoundJet> jets_of(const model::Case& c, double carrier_gas_m_s,
+                              const std::vector<inflow::OutletFrame>& outlets) {
     std::vector<RoundJet> jets;
     const model::Gas& g = c.gas;
-    const double v_g = inflow::carrier_gas_speed_m_s(c.nozzle, c.process);
-    for (const inflow::OutletFrame& f : inflow::outlet_frames(c.nozzle))
-        jets.push_back({f.centre, f.axis, v_g, c.nozzle.outlet_diameter_m, g.jet_core_diameters, g.jet_spreading});
+    for (const inflow::OutletFrame& f : outlets)
+        jets.push_back(
+            {f.centre, f.axis, carrier_gas_m_s, c.nozzle.outlet_diameter_m, g.jet_core_diameters, g.jet_spreading});
     if (g.shield_m3_s > 0.0) {
         const double d = g.shield_diameter_m;
         jets.push_back({Vec3{}, Vec3{0.0, 0.0, 1.0}, g.shield_m3_s / (M_PI * d * d / 4.0), d, g.jet_core_diameters,
@@ -536,12 +538,17 @@ GridData read_field_csv(const std::string& path, const model::Gas& gas) {
 }
 
 std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c) {
+    return flow_of(c, inflow::carrier_gas_speed_m_s(c.nozzle, c.process), inflow::outlet_frames(c.nozzle));
+}
+
+std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c, double carrier_gas_m_s,
+                                               const std::vector<inflow::OutletFrame>& outlets) {
     switch (c.gas.model) {
         case model::GasModel::none: return nullptr;
         case model::GasModel::uniform:
             return std::make_shared<UniformFlow>(
                 Vec3{c.gas.velocity_m_s[0], c.gas.velocity_m_s[1], c.gas.velocity_m_s[2]});
-        case model::GasModel::jets: return jets_flow_of(c);
+        case model::GasModel::jets: return jets_flow_of(c, carrier_gas_m_s, outlets);
         case model::GasModel::field: break;
     }
     if (c.gas.field_file.empty())
@@ -578,7 +585,7 @@ std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c) {
     }
     // The grains start on the outlet discs: the field must hold them.
     const auto uncovered = [&](const FieldFlow& field) -> std::optional<Vec3> {
-        for (const inflow::OutletFrame& f : inflow::outlet_frames(c.nozzle))
+        for (const inflow::OutletFrame& f : outlets)
             for (double sr : {-0.5, 0.5})
                 for (int dir = 0; dir < 2; ++dir) {
                     const Vec3 p = f.centre + (dir ? f.radial : f.tangential) * (sr * c.nozzle.outlet_diameter_m);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dedstream/core/vec3.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/motion/drag.hpp"
 
@@ -82,10 +83,14 @@ private:
     std::vector<RoundJet> jets_;
     std::optional<Impingement> wall_;
 };
-std::vector<RoundJet> jets_of(const model::Case& c);
+// One jet per outlet at the carrier gas's speed there (a run's
+// inflow::ResolvedStream holds both), and the shield gas's.
+std::vector<RoundJet> jets_of(const model::Case& c, double carrier_gas_m_s,
+                              const std::vector<inflow::OutletFrame>& outlets);
 // The case's jets flow: its jets, and with a work piece its stagnation flow
 // (gas.impingement_height_mm, or the combined free jet's half-width at z = s).
-std::shared_ptr<JetsFlow> jets_flow_of(const model::Case& c);
+std::shared_ptr<JetsFlow> jets_flow_of(const model::Case& c, double carrier_gas_m_s,
+                                       const std::vector<inflow::OutletFrame>& outlets);
 // The radius at z about the head axis where the free flow's axial speed falls
 // to half its value on the axis (searched outwards along +x).
 double combined_half_width_m(const JetsFlow& flow, double z_m);
@@ -171,7 +176,12 @@ constexpr double max_field_speed_m_s = 1000.0;
 // A field's nodes lie within this distance of dedstream's origin (after the transform keys): a nozzle's gas
 // spans millimetres, a file a unit off (um read as m) or with coordinates near the doubles' range does not.
 constexpr double max_field_coordinate_m = 1000.0;
-// The case's gas flow; null for gas.model = "none".
+// The case's gas flow; null for gas.model = "none". The jets start at the
+// outlets and a field must cover them: a run passes its resolved stream's
+// carrier gas speed and outlet frames; the one-argument form, for tools and
+// tests, derives them from the case.
+std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c, double carrier_gas_m_s,
+                                               const std::vector<inflow::OutletFrame>& outlets);
 std::shared_ptr<const motion::GasFlow> flow_of(const model::Case& c);
 
 }  // namespace dedstream::gas

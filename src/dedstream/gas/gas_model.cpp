@@ -4,7 +4,6 @@
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/gas/flows.hpp"
-#include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/flight_law.hpp"
 
@@ -16,15 +15,15 @@ std::optional<SpeciesPreset> species_preset(std::string_view name) {
     return std::nullopt;
 }
 
-std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c) {
-    std::shared_ptr<const motion::GasFlow> flow = flow_of(c);
+std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c, double carrier_gas_m_s,
+                                                         const std::vector<inflow::OutletFrame>& outlets) {
+    std::shared_ptr<const motion::GasFlow> flow = flow_of(c, carrier_gas_m_s, outlets);
     if (!flow) return nullptr;
     motion::Drag drag{c.gas.drag, c.gas.density_kg_m3, c.gas.viscosity_pa_s, c.powder.density_kg_m3, flow};
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     // Grains leave at most at the carrier-gas speed; a collision can at most
     // double a light grain's speed, and the gas drives grains to its own.
-    const double v_max =
-        2.0 * std::max(inflow::carrier_gas_speed_m_s(c.nozzle, c.process), flow->max_speed_m_s()) + 1.0;
+    const double v_max = 2.0 * std::max(carrier_gas_m_s, flow->max_speed_m_s()) + 1.0;
     return std::make_shared<const motion::DragFlightLaw>(motion::FlightLaw::of(c).gravity(), std::move(drag), v_max,
                                                          sizes.min_radius_m(), sizes.max_radius_m());
 }

@@ -5,7 +5,9 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
+#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/motion/body_force.hpp"
 #include "dedstream/motion/drag_flight.hpp"
@@ -27,7 +29,11 @@ inline constexpr SpeciesPreset species_presets[] = {
 };
 std::optional<SpeciesPreset> species_preset(std::string_view name);
 
-std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c);
+// The drag flight law of the case's gas (null without gas), for the carrier
+// gas speed and the outlets of the run's inflow::ResolvedStream, which holds
+// the one a run uses.
+std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c, double carrier_gas_m_s,
+                                                         const std::vector<inflow::OutletFrame>& outlets);
 
 // Drag on the stepper's grains: a(x_k, v) dt added to the half-step velocities.
 class DragBodyForce final : public motion::BodyForce {

@@ -43,10 +43,11 @@ double poisson_tail(double mu, double n) {
 // Over a size distribution: the number-mean of 2 r / v(r).
 double holding_time_s(const model::Case& c) {
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
+    const LaunchSpeeds speeds(c);
     if (!sizes.is_mono())
         return sizes.number_mean(
-            [&](double r) { return 2.0 * r / (grain_speed_m_s(c, r) * std::cos(c.process.dispersion_rad)); });
-    const double axial = typical_grain_speed_m_s(c) * std::cos(c.process.dispersion_rad);
+            [&](double r) { return 2.0 * r / (speeds.of_radius_m_s(r) * std::cos(c.process.dispersion_rad)); });
+    const double axial = speeds.typical_m_s() * std::cos(c.process.dispersion_rad);
     return 2.0 * sizes.typical_radius_m() / axial;
 }
 

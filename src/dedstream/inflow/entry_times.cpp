@@ -3,8 +3,13 @@
 #include <cmath>
 
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/model/size_distribution.hpp"
 
 namespace dedstream::inflow {
+
+double insertion_rate_per_s(const model::Powder& powder, const model::Process& process) {
+    return process.deposition_rate_kg_s / model::SizeDistribution::of(powder).mean_mass_kg(powder.density_kg_m3);
+}
 
 EntryTimes::EntryTimes(const model::Case& c, double rate_per_s)
     : timing_(c.process.insertion),

@@ -11,6 +11,10 @@
 
 namespace dedstream::inflow {
 
+// Total grain insertion rate N_dot = m_dot / <m>, all outlets, with <m> the
+// number-mean grain mass of the powder's size distribution.
+double insertion_rate_per_s(const model::Powder& powder, const model::Process& process);
+
 class EntryTimes {
 public:
     EntryTimes(const model::Case& c, double rate_per_s);

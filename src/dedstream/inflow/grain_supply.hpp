@@ -26,14 +26,17 @@ public:
 // The case's own stream of grains.
 class SourceSupply final : public GrainSupply {
 public:
-    explicit SourceSupply(const model::Case& c) : case_(c), source_(c) {}
+    SourceSupply(const model::Case& c, const ResolvedStream& stream)
+        : case_(c), stream_(stream), source_(case_, stream_) {}
+    explicit SourceSupply(const model::Case& c) : SourceSupply(c, ResolvedStream(c)) {}
     std::optional<InflowGrain> next() override { return source_.next(); }
     bool redraw_position(InflowGrain& g) const override { return source_.redraw_position(g); }
     std::int64_t total() const override { return source_.total(); }
-    std::unique_ptr<GrainSupply> restart() const override { return std::make_unique<SourceSupply>(case_); }
+    std::unique_ptr<GrainSupply> restart() const override { return std::make_unique<SourceSupply>(case_, stream_); }
 
 private:
     model::Case case_;
+    ResolvedStream stream_;
     InflowSource source_;
 };
 

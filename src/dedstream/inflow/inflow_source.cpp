@@ -8,13 +8,8 @@
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/core/input_error.hpp"
-#include "dedstream/inflow/speed.hpp"
 
 namespace dedstream::inflow {
-
-double insertion_rate_per_s(const model::Powder& powder, const model::Process& process) {
-    return process.deposition_rate_kg_s / model::SizeDistribution::of(powder).mean_mass_kg(powder.density_kg_m3);
-}
 
 Vec3 sample_disc_point(const OutletFrame& outlet, double usable_radius_m, RandomGenerator& rng) {
     const double rho = usable_radius_m * std::sqrt(rng.uniform());
@@ -44,11 +39,12 @@ Vec3 sample_direction(const OutletFrame& outlet, double psi_rad, model::Dispersi
     return outlet.axis * std::cos(psi) + across * std::sin(psi);
 }
 
-InflowSource::InflowSource(const model::Case& c)
+InflowSource::InflowSource(const model::Case& c, const ResolvedStream& stream)
     : case_(c),
-      law_(motion::FlightLaw::of(c)),
-      outlets_(outlet_frames(c.nozzle)),
-      rate_per_s_(insertion_rate_per_s(c.powder, c.process)),
+      law_(stream.law),
+      outlets_(stream.outlets),
+      rate_per_s_(stream.insertion_rate_per_s),
+      speeds_(stream.speeds),
       sizes_(model::SizeDistribution::of(c.powder)),
       total_(c.powder.grains),
       entries_(c, rate_per_s_),
@@ -105,7 +101,7 @@ void InflowSource::place_in_gap(InflowGrain& grain) const {
     const OutletFrame frame = channel_frame(case_.nozzle, grain.position);
     grain.velocity = sample_direction(frame, case_.process.dispersion_rad, case_.process.dispersion_distribution,
                                       grain.placement_rng) *
-                     grain_speed_m_s(case_, grain.radius_m);
+                     speeds_.of_radius_m_s(grain.radius_m);
 }
 
 std::optional<InflowGrain> InflowSource::next() {
@@ -121,7 +117,7 @@ std::optional<InflowGrain> InflowSource::next() {
         const OutletFrame& outlet = outlets_[static_cast<std::size_t>(g.outlet)];
         g.velocity = sample_direction(outlet, case_.process.dispersion_rad, case_.process.dispersion_distribution,
                                       g.placement_rng) *
-                     grain_speed_m_s(case_, g.radius_m);
+                     speeds_.of_radius_m_s(g.radius_m);
     }
     do {
         if (!redraw_position(g))

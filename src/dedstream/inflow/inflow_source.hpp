@@ -16,15 +16,12 @@
 #include "dedstream/core/vec3.hpp"
 #include "dedstream/inflow/entry_times.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/flight_law.hpp"
 
 namespace dedstream::inflow {
-
-// Total grain insertion rate N_dot = m_dot / <m>, all outlets, with <m> the
-// number-mean grain mass of the powder's size distribution.
-double insertion_rate_per_s(const model::Powder& powder, const model::Process& process);
 
 struct InflowGrain {
     std::int64_t id = 0;  // 0 .. G-1, in order of entry
@@ -57,7 +54,10 @@ class InflowSource {
 public:
     static constexpr int max_placement_attempts = 1000;
 
-    explicit InflowSource(const model::Case& c);
+    // From the run's resolved stream (outlets, rate, launch speeds); a front
+    // end's source resolves its own.
+    InflowSource(const model::Case& c, const ResolvedStream& stream);
+    explicit InflowSource(const model::Case& c) : InflowSource(c, ResolvedStream(c)) {}
 
     // The next grain to enter, or nothing once G grains have been emitted.
     std::optional<InflowGrain> next();
@@ -88,6 +88,7 @@ private:
     motion::FlightLaw law_;
     std::vector<OutletFrame> outlets_;
     double rate_per_s_ = 0.0;
+    LaunchSpeeds speeds_;
     model::SizeDistribution sizes_;
     std::int64_t total_ = 0;
     std::int64_t emitted_ = 0;

@@ -26,20 +26,24 @@ double speed_ratio(model::SpeedModel model, double radius_m) {
     return 1.0 - 0.5 * (r - size_dependent_min_radius_m) / span;
 }
 
-double grain_speed_m_s(const model::Case& c, double radius_m) {
-    if (c.process.speed_model == model::SpeedModel::channel) return ChannelSpeeds::of(c)->exit_speed_m_s(radius_m);
-    return carrier_gas_speed_m_s(c.nozzle, c.process) * speed_ratio(c.process.speed_model, radius_m);
-}
-
-double typical_grain_speed_m_s(const model::Case& c) {
-    return grain_speed_m_s(c, model::SizeDistribution::of(c.powder).typical_radius_m());
-}
-
-double slowest_grain_speed_m_s(const model::Case& c) {
+LaunchSpeeds::LaunchSpeeds(const model::Case& c)
+    : model_(c.process.speed_model),
+      carrier_gas_m_s_(carrier_gas_speed_m_s(c.nozzle, c.process)),
+      channel_(model_ == model::SpeedModel::channel ? ChannelSpeeds::of(c) : nullptr) {
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
+    typical_m_s_ = of_radius_m_s(sizes.typical_radius_m());
     // The speed models are monotonic in r: the slowest grain is at one end.
-    return std::min(grain_speed_m_s(c, sizes.min_radius_m()), grain_speed_m_s(c, sizes.max_radius_m()));
+    slowest_m_s_ = std::min(of_radius_m_s(sizes.min_radius_m()), of_radius_m_s(sizes.max_radius_m()));
 }
+
+double LaunchSpeeds::of_radius_m_s(double radius_m) const {
+    if (channel_) return channel_->exit_speed_m_s(radius_m);
+    return carrier_gas_m_s_ * speed_ratio(model_, radius_m);
+}
+
+double grain_speed_m_s(const model::Case& c, double radius_m) { return LaunchSpeeds(c).of_radius_m_s(radius_m); }
+
+double typical_grain_speed_m_s(const model::Case& c) { return LaunchSpeeds(c).typical_m_s(); }
 
 void validate_speed_model(const model::Case& c, const KeyText& keys) {
     if (c.powder.size_distribution != model::SizeDistributionKind::mono ||

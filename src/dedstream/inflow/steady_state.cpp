@@ -7,26 +7,28 @@
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/inflow/entry_times.hpp"
-#include "dedstream/inflow/inflow_source.hpp"
-#include "dedstream/inflow/speed.hpp"
+#include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/motion/flight_law.hpp"
 
 namespace dedstream::inflow {
 
-double longest_flight_time_s(const model::Case& c, double depth_m) {
+double longest_flight_time_s(const model::Case& c, const LaunchSpeeds& speeds, double depth_m) {
     const double theta = max_inclination_rad(c.nozzle);
     // The highest spawn point: a disc's lies d/2 sin(theta) above z = 0.
     const double z0 = -spawn_height_m(c.nozzle);
-    const double vz = slowest_grain_speed_m_s(c) * std::cos(theta + c.process.dispersion_rad);
+    const double vz = speeds.slowest_m_s() * std::cos(theta + c.process.dispersion_rad);
     const double g = motion::FlightLaw::of(c).gravity().z;
     // z0 + vz t + g t^2 / 2 = depth, the positive root (vz may be <= 0).
     const double h = depth_m - z0;
     return 2.0 * h / (vz + std::sqrt(vz * vz + 2.0 * g * h));
 }
 
-double steady_state_flight_time_s(const model::Case& c) {
-    return longest_flight_time_s(c, *std::max_element(c.domain.standoffs_m.begin(), c.domain.standoffs_m.end()));
+double steady_state_flight_time_s(const model::Case& c, const LaunchSpeeds& speeds) {
+    return longest_flight_time_s(c, speeds,
+                                 *std::max_element(c.domain.standoffs_m.begin(), c.domain.standoffs_m.end()));
 }
+
+double steady_state_flight_time_s(const model::Case& c) { return steady_state_flight_time_s(c, LaunchSpeeds(c)); }
 
 SteadyWindow steady_state_window(double flight_time_s, double first_entry_s, double last_entry_s) {
     return {first_entry_s + flight_time_s, last_entry_s - flight_time_s};

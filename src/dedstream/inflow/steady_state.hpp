@@ -8,6 +8,7 @@
 // still simulated). A batch shorter than 2 T_f has none.
 #include <cstdint>
 
+#include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/case.hpp"
 
 namespace dedstream::inflow {
@@ -15,8 +16,10 @@ namespace dedstream::inflow {
 // The longest undeflected flight to the plane z = depth: the slowest grain,
 // launched from the highest point of its outlet disc, tilted by the largest
 // dispersion angle away from the head axis (the smallest axial speed).
-double longest_flight_time_s(const model::Case& c, double depth_m);
-// T_f of a case: to its deepest stand-off plane.
+double longest_flight_time_s(const model::Case& c, const LaunchSpeeds& speeds, double depth_m);
+// T_f of a case: to its deepest stand-off plane (a run reads its
+// ResolvedStream's; the one-argument form is for front ends).
+double steady_state_flight_time_s(const model::Case& c, const LaunchSpeeds& speeds);
 double steady_state_flight_time_s(const model::Case& c);
 
 struct SteadyWindow {

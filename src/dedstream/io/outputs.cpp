@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "dedstream/core/sphere.hpp"
-#include "dedstream/gas/gas_model.hpp"
+#include "dedstream/inflow/resolved_stream.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/io/vtk_output.hpp"
 #include "dedstream/motion/flight_law.hpp"
@@ -48,7 +48,7 @@ class DensityOutput final : public Output {
 public:
     explicit DensityOutput(const model::Case& c)
         : sampler_(c.observe.density_interval_s, c.observe.density_half_thickness_m, motion::FlightLaw::of(c),
-                   gas::drag_law_of(c)) {}
+                   inflow::ResolvedStream(c).drag) {}
     std::string_view name() const override { return "density"; }
     observe::Observer* observer() override { return &sampler_; }
     void write(const std::filesystem::path& dir, const FinishedRun&) const override {
