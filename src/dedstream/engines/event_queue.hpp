@@ -81,7 +81,9 @@ public:
     }
     bool empty() const { return size_ == 0; }
     std::size_t size() const { return size_; }
-    Event pop() {
+    // Inlined into the event loop whatever the caller's size (out of line it
+    // costs 0.8 % more instructions at the densest point, bench/gas_cost).
+    [[gnu::always_inline]] Event pop() {
         while (current_heap_.empty()) advance();
         std::pop_heap(current_heap_.begin(), current_heap_.end(), Later{});
         Event e = current_heap_.back();
