@@ -121,7 +121,10 @@ private:
     void check_on_wall(std::int64_t g, double t_now, const Vec3& lo, const motion::CellExit& exit) const;
     void make_free(std::int64_t g, double t_anchor, const Vec3& x, const Vec3& v, std::int64_t first_step);
     void predict_crossing(std::int64_t g, double t_now);
-    void predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step);
+    // Inlined into the loops over a cell's grains, which call it for hundreds of pairs a grain (most
+    // rejected in a few multiplications: a call costs as much as the reject).
+    [[gnu::always_inline]] inline void predict_touch(std::int64_t i, std::int64_t j, double t_now,
+                                                     std::int64_t first_step);
     void push_touch(std::int64_t i, std::int64_t j, std::int64_t k);
     void join_stepper(std::int64_t g, std::int64_t k);
     void ensure_step_scheduled(std::int64_t k);
