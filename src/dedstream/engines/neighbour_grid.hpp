@@ -54,6 +54,7 @@ private:
     std::vector<std::int32_t> head_;
     std::vector<std::int32_t> next_;
     std::vector<std::uint64_t> cell_key_;
+    std::vector<std::size_t> used_;  // the buckets made non-empty since the reset
 };
 
 }  // namespace dedstream::engines

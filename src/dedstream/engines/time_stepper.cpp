@@ -83,6 +83,12 @@ void TimeStepper::add_pairs_of(std::size_t slot) {
 }
 
 void TimeStepper::rebuild_neighbours() {
+    renumber_slots();
+    ++rebuilds_;
+}
+
+// Compacts the slots (the dead ones dropped) and rebuilds the Verlet list on them.
+void TimeStepper::renumber_slots() {
     const std::vector<std::size_t> moved = store_.compact();
     if (wall_) wall_->renumber(moved);
     for (auto& [grain, slot] : slot_of_grain_) slot = moved[slot];
@@ -99,7 +105,6 @@ void TimeStepper::rebuild_neighbours() {
         grid_.insert(static_cast<std::uint32_t>(s), store_.position(s));
     }
     displacement_bound_m_ = 0.0;
-    ++rebuilds_;
 }
 
 void TimeStepper::step() {
@@ -163,7 +168,13 @@ void TimeStepper::remove_landed() {
     }
 }
 
-void TimeStepper::skip_to_step(std::int64_t step) { step_ = std::max(step_, step); }
+void TimeStepper::skip_to_step(std::int64_t step) {
+    step_ = std::max(step_, step);
+    // Empty: drop the dead slots, which every per-step loop (the kick and
+    // drift, the box and contact checks) would walk until 64 had gathered;
+    // the fast engine's stepper empties and refills thousands of times.
+    if (alive_count_ == 0 && store_.size() > 0) renumber_slots();
+}
 
 std::optional<std::size_t> TimeStepper::slot_of_grain(std::int64_t grain) const {
     const auto it = slot_of_grain_.find(grain);

@@ -72,7 +72,8 @@ public:
     void remove_grain(std::size_t slot);
     // Advances one step.
     void step();
-    // Jumps to a later step without integrating: only valid with no grain in flight.
+    // Jumps to a later step without integrating: only valid with no grain in
+    // flight (the slots of grains gone are dropped then).
     void skip_to_step(std::int64_t step);
     // The slot of a grain in flight, if it is here.
     std::optional<std::size_t> slot_of_grain(std::int64_t grain) const;
@@ -103,6 +104,7 @@ private:
     void collect_contact_movers();
     void report_contact_motion();
     void rebuild_neighbours();
+    void renumber_slots();
     void release_from_wall();
     void remove_landed();
     void add_pairs_of(std::size_t slot);
