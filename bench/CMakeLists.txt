@@ -19,6 +19,9 @@ target_link_libraries(polydisperse_compare PRIVATE dedstream_lib)
 add_executable(gas_cost gas_cost.cpp)
 target_link_libraries(gas_cost PRIVATE dedstream_lib)
 
+add_executable(densest_point densest_point.cpp)
+target_link_libraries(densest_point PRIVATE dedstream_lib)
+
 add_executable(substrate_compare substrate_compare.cpp)
 target_link_libraries(substrate_compare PRIVATE dedstream_lib)
 
@@ -30,7 +33,7 @@ target_compile_definitions(small_runs PRIVATE DEDSTREAM_CLI="$<TARGET_FILE:dedst
 add_dependencies(small_runs dedstream)
 
 foreach(bench engine_compare kernels_bench work_plane_cost contact_law_compare polydisperse_compare gas_cost
-              substrate_compare small_runs)
+              densest_point substrate_compare small_runs)
   dedstream_defaults(${bench})
   if(DEDSTREAM_BENCH_LTO)
     dedstream_link_time_optimised(${bench})

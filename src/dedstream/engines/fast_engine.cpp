@@ -154,6 +154,7 @@ private:
     std::optional<inflow::InflowGrain> pending_;
     std::int64_t scheduled_step_ = -1;  // the grid step a Step event is queued for
     std::vector<std::size_t> scratch_;
+    std::vector<std::int64_t> released_;  // the grains a step leaves without contact (reused)
     RunStats stats_;
 };
 
@@ -542,7 +543,8 @@ template <typename Paths>
 void FastRun<Paths>::release_free_grains_after_step() {
     const std::int64_t k = stepper_.step_index();
     const double t = stepper_.time_s();
-    for (std::int64_t g : stepper_.grains_without_contacts()) {
+    stepper_.grains_without_contacts(released_);
+    for (std::int64_t g : released_) {
         const std::size_t slot = *stepper_.slot_of_grain(g);
         const Vec3 x = stepper_.grains().position(slot);
         const Vec3 vh = stepper_.grains().velocity(slot);

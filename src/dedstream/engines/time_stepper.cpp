@@ -182,17 +182,17 @@ std::optional<std::size_t> TimeStepper::slot_of_grain(std::int64_t grain) const 
     return it->second;
 }
 
-std::vector<std::int64_t> TimeStepper::grains_without_contacts() const {
-    std::vector<std::uint8_t> touching(store_.size(), 0);
+void TimeStepper::grains_without_contacts(std::vector<std::int64_t>& out) const {
+    std::vector<std::uint8_t>& touching = touching_scratch_;
+    touching.assign(store_.size(), 0);
     for (const ActiveContact& c : contacts_) {
         touching[slot_of(c.grain_i)] = 1;
         touching[slot_of(c.grain_j)] = 1;
     }
     if (wall_) wall_->for_each_in_contact([&](std::int64_t grain) { touching[slot_of(grain)] = 1; });
-    std::vector<std::int64_t> out;
+    out.clear();
     for (std::size_t s = 0; s < store_.size(); ++s)
         if (store_.alive[s] && !touching[s]) out.push_back(store_.id[s]);
-    return out;
 }
 
 // One dispatch on the law per step; the pair loop is compiled for the law.

@@ -78,7 +78,9 @@ public:
     // The slot of a grain in flight, if it is here.
     std::optional<std::size_t> slot_of_grain(std::int64_t grain) const;
     // Grains in flight that are in no contact (after the last step's force loop).
-    std::vector<std::int64_t> grains_without_contacts() const;
+    // Into `out` (cleared first): no allocation once `out` and the marks have
+    // grown, as the fast engine asks after every step.
+    void grains_without_contacts(std::vector<std::int64_t>& out) const;
     // Grains whose last open contact ended during the last step (not by exit).
     const std::vector<std::int64_t>& released_in_last_step() const { return released_; }
     // Grains that landed on (or were caught by) the work piece in the last
@@ -134,8 +136,9 @@ private:
     std::vector<std::int64_t> released_;
     std::optional<SubstrateWall> wall_;  // the work piece, when there is one
     std::vector<std::int64_t> landed_;
-    std::vector<std::size_t> movers_;  // slots whose drift this step is contact motion
-    std::vector<Vec3> mover_start_;    // their positions before it
+    std::vector<std::size_t> movers_;                     // slots whose drift this step is contact motion
+    std::vector<Vec3> mover_start_;                       // their positions before it
+    mutable std::vector<std::uint8_t> touching_scratch_;  // grains_without_contacts' marks, kept to reuse
 };
 
 }  // namespace dedstream::engines
