@@ -41,3 +41,22 @@ TEST(NeighbourGrid, CoordinatesBeyondTheIntegerRangeAreClamped) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     EXPECT_NO_FATAL_FAILURE(near(g, {nan, nan, nan}));  // dead slots hold NaN positions
 }
+
+// A reset of a table of the same size unsets only the buckets its inserts
+// used (the fast engine's stepper resets it thousands of times): nothing of
+// before the reset may be found after it, however the reset went.
+TEST(NeighbourGrid, AResetForgetsEverySlotOfBefore) {
+    for (const std::size_t slots_before : {std::size_t{3}, std::size_t{400}}) {  // partial and whole-table resets
+        NeighbourGrid g;
+        g.reset(1e-4, 4);  // 1024 buckets
+        for (std::uint32_t s = 0; s < slots_before; ++s) g.insert(s, {1e-4 * (s + 0.5), 0, 0});
+        g.reset(1e-4, 4);
+        g.insert(0, {5.5e-4, 0, 0});  // cell 5
+        for (std::uint32_t s = 0; s < slots_before; ++s) {
+            const std::set<std::uint32_t> found = near(g, {1e-4 * (s + 0.5), 0, 0});
+            const bool near_new = s >= 4 && s <= 6;  // the new slot 0's cell and its neighbours
+            EXPECT_EQ(found, near_new ? std::set<std::uint32_t>{0} : std::set<std::uint32_t>{})
+                << "at the old slot " << s << " of " << slots_before;
+        }
+    }
+}

@@ -151,3 +151,32 @@ TEST(TimeStepper, BodyForceHookKicksEveryGrainOncePerStep) {
     const double t = steps * dt;
     EXPECT_LT(norm(s.grains().position(0) - (x0 + v0 * t + a * (0.5 * t * t))), 1e-12);
 }
+
+// An emptied stepper drops its dead slots when it jumps ahead (the fast
+// engine's stepper empties and refills thousands of times): a grain added
+// then takes the first slot and flies as in a new stepper, bit for bit.
+TEST(TimeStepper, AnEmptiedStepperStartsAfreshWhenItJumpsAhead) {
+    const double dt = 3e-9;
+    const Vec3 g{0, 0, 9.81};
+    Recorder rec;
+    TimeStepper used(inconel_stepper_config(dt, g), rec);
+    for (std::int64_t id = 0; id < 5; ++id) used.add_grain(id, {1e-3 * static_cast<double>(id), 0, 0}, {}, 15e-6);
+    for (int i = 0; i < 10; ++i) used.step();
+    for (std::size_t slot = 0; slot < 5; ++slot) used.remove_grain(slot);
+    used.skip_to_step(1000);
+    EXPECT_EQ(used.grains().size(), 0u);
+    const Vec3 x0{1e-3, -2e-3, 0}, v0{-0.5, 0.3, 9.4};
+    EXPECT_EQ(used.add_grain(7, x0, v0, 15e-6), 0u);
+
+    Recorder rec_new;
+    TimeStepper fresh(inconel_stepper_config(dt, g), rec_new);
+    fresh.skip_to_step(1000);
+    fresh.add_grain(7, x0, v0, 15e-6);
+    for (int i = 0; i < 1000; ++i) {
+        used.step();
+        fresh.step();
+    }
+    EXPECT_EQ(used.grains().position(0), fresh.grains().position(0));
+    EXPECT_EQ(used.grains().velocity(0), fresh.grains().velocity(0));
+    EXPECT_EQ(used.grains_in_flight(), 1u);
+}
