@@ -83,6 +83,12 @@ void TimeStepper::add_pairs_of(std::size_t slot) {
 }
 
 void TimeStepper::rebuild_neighbours() {
+    renumber_slots();
+    ++rebuilds_;
+}
+
+// Compacts the slots (the dead ones dropped) and rebuilds the Verlet list on them.
+void TimeStepper::renumber_slots() {
     const std::vector<std::size_t> moved = store_.compact();
     if (wall_) wall_->renumber(moved);
     for (auto& [grain, slot] : slot_of_grain_) slot = moved[slot];
@@ -99,7 +105,6 @@ void TimeStepper::rebuild_neighbours() {
         grid_.insert(static_cast<std::uint32_t>(s), store_.position(s));
     }
     displacement_bound_m_ = 0.0;
-    ++rebuilds_;
 }
 
 void TimeStepper::step() {
@@ -163,7 +168,13 @@ void TimeStepper::remove_landed() {
     }
 }
 
-void TimeStepper::skip_to_step(std::int64_t step) { step_ = std::max(step_, step); }
+void TimeStepper::skip_to_step(std::int64_t step) {
+    step_ = std::max(step_, step);
+    // Empty: drop the dead slots, which every per-step loop (the kick and
+    // drift, the box and contact checks) would walk until 64 had gathered;
+    // the fast engine's stepper empties and refills thousands of times.
+    if (alive_count_ == 0 && store_.size() > 0) renumber_slots();
+}
 
 std::optional<std::size_t> TimeStepper::slot_of_grain(std::int64_t grain) const {
     const auto it = slot_of_grain_.find(grain);
@@ -171,17 +182,17 @@ std::optional<std::size_t> TimeStepper::slot_of_grain(std::int64_t grain) const 
     return it->second;
 }
 
-std::vector<std::int64_t> TimeStepper::grains_without_contacts() const {
-    std::vector<std::uint8_t> touching(store_.size(), 0);
+void TimeStepper::grains_without_contacts(std::vector<std::int64_t>& out) const {
+    std::vector<std::uint8_t>& touching = touching_scratch_;
+    touching.assign(store_.size(), 0);
     for (const ActiveContact& c : contacts_) {
         touching[slot_of(c.grain_i)] = 1;
         touching[slot_of(c.grain_j)] = 1;
     }
     if (wall_) wall_->for_each_in_contact([&](std::int64_t grain) { touching[slot_of(grain)] = 1; });
-    std::vector<std::int64_t> out;
+    out.clear();
     for (std::size_t s = 0; s < store_.size(); ++s)
         if (store_.alive[s] && !touching[s]) out.push_back(store_.id[s]);
-    return out;
 }
 
 // One dispatch on the law per step; the pair loop is compiled for the law.
