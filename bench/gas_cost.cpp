@@ -5,7 +5,7 @@
 //
 //   build/bench/gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point densest|default]
 //                        [--only densest|default] [--gas none,jets,uniform] [--repeats R] [--work-plane]
-//                        [--report-grains K] [--work]
+//                        [--report-grains K] [--work] [--integrator dopri5|dop853] [--jets-table-um H]
 //
 // Part 1: per case and gas, the fast engine's CPU time (user + sys of the
 // process over the run, median of R = 3: on a shared machine wall time
@@ -25,6 +25,8 @@
 // Part 1, what the fast engine did per grain in each run (engines::EngineWork:
 // events by kind, cell crossings, pair predictions and how they were settled,
 // paths planned and renewed, pieces integrated): where the time goes, counted.
+// --integrator and --jets-table-um set gas.integrator and gas.jets_table_um in
+// every case run (the variants of docs/notes/2026-12-24-integrators.md).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -43,6 +45,9 @@ using namespace dedstream;
 
 namespace {
 
+model::Integrator integrator = model::Integrator::dopri5;
+double jets_table_m = 0.0;
+
 struct Point {
     const char* key;
     const char* label;
@@ -56,6 +61,8 @@ model::Case make_case(const Point& p, model::GasModel gas, std::int64_t grains, 
     c.run.engine = engine;
     c.gas.model = gas;
     if (gas == model::GasModel::uniform) c.gas.velocity_m_s = {0.0, 0.0, 6.0};  // a slower gas than the grains
+    c.gas.integrator = integrator;
+    c.gas.jets_table_m = jets_table_m;
     return c;
 }
 
@@ -152,11 +159,17 @@ int main(int argc, char** argv) {
             report_grains = std::atoll(argv[++i]);
         else if (a == "--work")
             with_work = true;
+        else if (a == "--integrator" && i + 1 < argc &&
+                 (std::string(argv[i + 1]) == "dopri5" || std::string(argv[i + 1]) == "dop853"))
+            integrator = std::string(argv[++i]) == "dop853" ? model::Integrator::dop853 : model::Integrator::dopri5;
+        else if (a == "--jets-table-um" && i + 1 < argc)
+            jets_table_m = std::atof(argv[++i]) * 1e-6;
         else {
             std::fprintf(stderr,
                          "usage: gas_cost [--grains N] [--reference-grains M] [--long-grains L] [--long-point "
                          "densest|default] [--only densest|default] [--gas none,jets,uniform] [--repeats R] "
-                         "[--work-plane] [--report-grains K] [--work]\n");
+                         "[--work-plane] [--report-grains K] [--work] [--integrator dopri5|dop853] "
+                         "[--jets-table-um H]\n");
             return 2;
         }
     }

@@ -31,8 +31,10 @@ public:
     double max_speed_m_s() const override { return 8.0; }
 };
 
-DragFlightLaw law_for(model::DragLaw law, std::shared_ptr<const motion::GasFlow> flow) {
-    return DragFlightLaw(g, Drag{law, 1.633, 22.6e-6, grain_density, std::move(flow)}, 20.0, radius, radius);
+DragFlightLaw law_for(model::DragLaw law, std::shared_ptr<const motion::GasFlow> flow,
+                      model::Integrator integrator = model::Integrator::dopri5) {
+    return DragFlightLaw(g, Drag{law, 1.633, 22.6e-6, grain_density, std::move(flow)}, 20.0, radius, radius,
+                         integrator);
 }
 std::shared_ptr<const motion::GasFlow> uniform() { return std::make_shared<gas::UniformFlow>(Vec3{0.5, -0.3, 6.0}); }
 
@@ -45,7 +47,8 @@ struct ScipyRow {
     DragFlightLaw law;
     std::vector<double> values;
 };
-std::vector<ScipyRow> read_scipy_rows(const std::string& file) {
+std::vector<ScipyRow> read_scipy_rows(const std::string& file,
+                                      model::Integrator integrator = model::Integrator::dopri5) {
     std::ifstream in(std::string(DEDSTREAM_SOURCE_DIR) + "/tests/data/" + file);
     EXPECT_TRUE(in) << "tests/data/" << file;
     std::vector<ScipyRow> rows;
@@ -63,7 +66,7 @@ std::vector<ScipyRow> read_scipy_rows(const std::string& file) {
                                                           : model::DragLaw::schiller_naumann;
         std::shared_ptr<const motion::GasFlow> flow =
             flow_name == "gauss" ? std::shared_ptr<const motion::GasFlow>(std::make_shared<GaussFlow>()) : uniform();
-        rows.push_back({line, law_for(law, flow), std::move(values)});
+        rows.push_back({line, law_for(law, flow, integrator), std::move(values)});
     }
     return rows;
 }
@@ -89,10 +92,17 @@ TEST(DragFlight, StokesInUniformGasIsTheExponentialRelaxation) {
     }
 }
 
-TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
+// Either integrator (gas.integrator), the same tolerances: 1e-9 m, 1e-7 m/s.
+class DragFlightScipy : public ::testing::TestWithParam<model::Integrator> {};
+INSTANTIATE_TEST_SUITE_P(Integrators, DragFlightScipy,
+                         ::testing::Values(model::Integrator::dopri5, model::Integrator::dop853), [](const auto& info) {
+                             return info.param == model::Integrator::dopri5 ? "dopri5" : "dop853";
+                         });
+
+TEST_P(DragFlightScipy, AgreesWithScipyForEveryLawAndFlow) {
     int rows = 0;
     double worst_x = 0.0, worst_v = 0.0;
-    for (const ScipyRow& row : read_scipy_rows("drag_reference.csv")) {
+    for (const ScipyRow& row : read_scipy_rows("drag_reference.csv", GetParam())) {
         const std::vector<double>& v = row.values;  // t, x, y, z, vx, vy, vz
         ASSERT_EQ(v.size(), 7u) << row.line;
         const motion::FlightState s = row.law.advance(0.0, x0, v0, radius, v[0]);
@@ -111,9 +121,9 @@ TEST(DragFlight, AgreesWithScipyForEveryLawAndFlow) {
 // plane search on the path's pieces, which the work plane and the stand-offs
 // use, checked against an independent solution. Time within 1e-12 s,
 // position within 1e-10 m, velocity 1e-7 m/s (seen: 7e-14 s at most).
-TEST(DragFlight, PlaneCrossingsAgreeWithScipysEvents) {
+TEST_P(DragFlightScipy, PlaneCrossingsAgreeWithScipysEvents) {
     int rows = 0;
-    for (const ScipyRow& row : read_scipy_rows("drag_crossings.csv")) {
+    for (const ScipyRow& row : read_scipy_rows("drag_crossings.csv", GetParam())) {
         const std::vector<double>& v = row.values;  // plane, t, x, y, z, vx, vy, vz
         ASSERT_EQ(v.size(), 8u) << row.line;
         const auto c = row.law.plane_down(0.0, x0, v0, radius, v[0], 1.0);
@@ -213,10 +223,10 @@ TEST(DragFlight, LeavesACellOnItsWall) {
 
 // A step ends just past a kink of the flow (the end of a jet's core), so that
 // no step straddles it: the crossing lies within 1e-7 s before a piece's end.
-TEST(DragFlight, AStepEndsJustPastAKinkOfTheFlow) {
+TEST_P(DragFlightScipy, AStepEndsJustPastAKinkOfTheFlow) {
     auto jets = std::make_shared<gas::JetsFlow>(
         std::vector<gas::RoundJet>{gas::RoundJet{Vec3{0, 0, 0}, Vec3{0, 0, 1}, 20.0, 1.5e-3, 5.0, 0.094}});
-    const DragFlightLaw f = law_for(model::DragLaw::schiller_naumann, jets);
+    const DragFlightLaw f = law_for(model::DragLaw::schiller_naumann, jets, GetParam());
     const auto c = f.plane_down(0.0, Vec3{0.1e-3, 0, 0}, Vec3{0, 0, 3.0}, radius, 7.5e-3, 1.0);  // the core's end
     ASSERT_TRUE(std::isfinite(c.tau));
     double nearest_end_after = std::numeric_limits<double>::infinity();

@@ -4,6 +4,7 @@
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/gas/flows.hpp"
+#include "dedstream/gas/tabulated_flow.hpp"
 #include "dedstream/inflow/speed.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/flight_law.hpp"
@@ -19,6 +20,8 @@ std::optional<SpeciesPreset> species_preset(std::string_view name) {
 std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c) {
     std::shared_ptr<const motion::GasFlow> flow = flow_of(c);
     if (!flow) return nullptr;
+    if (c.gas.model == model::GasModel::jets && c.gas.jets_table_m > 0.0)
+        flow = tabulated_jets_of(c, std::dynamic_pointer_cast<const JetsFlow>(flow));
     motion::Drag drag{c.gas.drag, c.gas.density_kg_m3, c.gas.viscosity_pa_s, c.powder.density_kg_m3, flow};
     const model::SizeDistribution sizes = model::SizeDistribution::of(c.powder);
     // Grains leave at most at the carrier-gas speed; a collision can at most
@@ -26,7 +29,7 @@ std::shared_ptr<const motion::DragFlightLaw> drag_law_of(const model::Case& c) {
     const double v_max =
         2.0 * std::max(inflow::carrier_gas_speed_m_s(c.nozzle, c.process), flow->max_speed_m_s()) + 1.0;
     return std::make_shared<const motion::DragFlightLaw>(motion::FlightLaw::of(c).gravity(), std::move(drag), v_max,
-                                                         sizes.min_radius_m(), sizes.max_radius_m());
+                                                         sizes.min_radius_m(), sizes.max_radius_m(), c.gas.integrator);
 }
 
 void DragBodyForce::kick(GrainStore& g, double, double dt) const {

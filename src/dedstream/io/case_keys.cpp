@@ -55,6 +55,8 @@ constexpr Scope gas_or_channel{"with gas.model other than \"none\", or process.s
                                    return c.gas.model != model::GasModel::none ||
                                           c.process.speed_model == model::SpeedModel::channel;
                                }};
+constexpr Scope any_gas{"with gas.model other than \"none\"",
+                        [](const Case& c) { return c.gas.model != model::GasModel::none; }};
 constexpr Scope channel{"with process.speed_model = \"channel\"",
                         [](const Case& c) { return c.process.speed_model == model::SpeedModel::channel; }};
 constexpr Scope dispersed{"with process.dispersion > 0", [](const Case& c) { return c.process.dispersion_rad > 0.0; }};
@@ -726,6 +728,18 @@ void gas_keys(std::vector<KeyDecl>& k) {
             [](auto& c) -> auto& { return c.gas.outside_error; })
             .means("what a grain beyond the field meets")
             .only(where::field));
+    k.push_back(choice<model::Integrator>(
+                    "gas.integrator",
+                    {{"dopri5", model::Integrator::dopri5, "Dormand-Prince 5(4), 6 evaluations a step"},
+                     {"dop853", model::Integrator::dop853, "Hairer's DOP853, 8(5,3), 12 evaluations a step"}},
+                    [](auto& c) -> auto& { return c.gas.integrator; })
+                    .means("the Runge-Kutta pair of the grains' free flight under drag (same per-step tolerances)")
+                    .only(where::any_gas));
+    k.push_back(number("gas.jets_table_um", unit::um, or_zero(closed(5, 1000), "the jets evaluated exactly"),
+                       [](auto& c) -> auto& { return c.gas.jets_table_m; },
+                       {"", "a tricubic B-spline table of the jets over the stream's box, built once per run"})
+                    .means("the grid spacing of the jets' tabulated velocity")
+                    .only(where::jets));
 }
 
 void substrate_keys(std::vector<KeyDecl>& k) {

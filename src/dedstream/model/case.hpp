@@ -155,6 +155,8 @@ struct Observe {
 // reverse). Off by default (model none: the paper's case).
 enum class DragLaw { schiller_naumann, putnam, stokes };
 enum class GasModel { none, uniform, jets, field };
+// The Runge-Kutta pair that makes a drag path's pieces (motion/drag_flight.hpp).
+enum class Integrator { dopri5, dop853 };
 struct Gas {
     GasModel model = GasModel::none;
     DragLaw drag = DragLaw::schiller_naumann;
@@ -177,6 +179,8 @@ struct Gas {
     std::array<std::string, 3> field_axes{"+x", "+y", "+z"};  // the field's axis along dedstream's x, y, z
     std::array<double, 3> field_origin_m{0.0, 0.0, 0.0};      // dedstream position of the field's origin
     bool outside_error = false;                               // beyond the field: still gas (false) or an error
+    Integrator integrator = Integrator::dopri5;
+    double jets_table_m = 0.0;  // the jets tabulated on a grid of this spacing (0: evaluated exactly)
 };
 
 // The work piece (docs/theory/work-piece.md): a flat immovable wall at z = standoff, off by

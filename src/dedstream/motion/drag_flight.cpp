@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dedstream/motion/dop853.hpp"
 #include "dedstream/motion/quintic.hpp"
 
 namespace dedstream::motion {
@@ -29,8 +30,8 @@ using quintic::to_bernstein;
 }  // namespace
 
 DragFlightLaw::DragFlightLaw(const Vec3& gravity_m_s2, Drag drag, double max_grain_speed_m_s, double min_radius_m,
-                             double max_radius_m)
-    : gravity_(gravity_m_s2), drag_(std::move(drag)) {
+                             double max_radius_m, model::Integrator integrator)
+    : gravity_(gravity_m_s2), drag_(std::move(drag)), integrator_(integrator) {
     if (!drag_.flow) throw std::invalid_argument("drag flight: no gas flow");
     // |a_drag| <= f(Re_max) |u - v|_max / tau_min: f grows with Re, tau with r.
     const double slip = drag_.flow->max_speed_m_s() + max_grain_speed_m_s;
@@ -53,7 +54,8 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, cons
                                     std::uint32_t index) const {
     auto f = [&](const Vec3& px, const Vec3& pv) { return acceleration(px, pv, r); };
     Vec3 x1, v1, a0 = a, a1;
-    double h = std::min(h_try, max_piece_s), h_next = h;
+    const double cap = integrator_ == model::Integrator::dop853 && !closed_form_ ? max_piece_dop853_s : max_piece_s;
+    double h = std::min(h_try, cap), h_next = h;
     if (closed_form_) {
         const FlightState e = stokes_uniform(x, v, r, h);
         x1 = e.position;
@@ -65,50 +67,69 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, cons
         const double kink = drag_.flow->time_to_kink(x, v, a0, h);
         const bool at_kink = kink + kink_overshoot_s < h;
         if (at_kink) h = kink + kink_overshoot_s;
-        for (int attempt = 0;; ++attempt) {
-            // Dormand-Prince 5(4): y' = (v, a(x, v)).
-            const Vec3 kx1 = v, kv1 = a0;
-            const Vec3 x2 = x + h * (kx1 * (1.0 / 5)), v2 = v + h * (kv1 * (1.0 / 5));
-            const Vec3 kx2 = v2, kv2 = f(x2, v2);
-            const Vec3 x3 = x + h * (kx1 * (3.0 / 40) + kx2 * (9.0 / 40));
-            const Vec3 v3 = v + h * (kv1 * (3.0 / 40) + kv2 * (9.0 / 40));
-            const Vec3 kx3 = v3, kv3 = f(x3, v3);
-            const Vec3 x4 = x + h * (kx1 * (44.0 / 45) - kx2 * (56.0 / 15) + kx3 * (32.0 / 9));
-            const Vec3 v4 = v + h * (kv1 * (44.0 / 45) - kv2 * (56.0 / 15) + kv3 * (32.0 / 9));
-            const Vec3 kx4 = v4, kv4 = f(x4, v4);
-            const Vec3 x5 = x + h * (kx1 * (19372.0 / 6561) - kx2 * (25360.0 / 2187) + kx3 * (64448.0 / 6561) -
-                                     kx4 * (212.0 / 729));
-            const Vec3 v5 = v + h * (kv1 * (19372.0 / 6561) - kv2 * (25360.0 / 2187) + kv3 * (64448.0 / 6561) -
-                                     kv4 * (212.0 / 729));
-            const Vec3 kx5 = v5, kv5 = f(x5, v5);
-            const Vec3 x6 = x + h * (kx1 * (9017.0 / 3168) - kx2 * (355.0 / 33) + kx3 * (46732.0 / 5247) +
-                                     kx4 * (49.0 / 176) - kx5 * (5103.0 / 18656));
-            const Vec3 v6 = v + h * (kv1 * (9017.0 / 3168) - kv2 * (355.0 / 33) + kv3 * (46732.0 / 5247) +
-                                     kv4 * (49.0 / 176) - kv5 * (5103.0 / 18656));
-            const Vec3 kx6 = v6, kv6 = f(x6, v6);
-            const Vec3 xn = x + h * (kx1 * (35.0 / 384) + kx3 * (500.0 / 1113) + kx4 * (125.0 / 192) -
-                                     kx5 * (2187.0 / 6784) + kx6 * (11.0 / 84));
-            const Vec3 vn = v + h * (kv1 * (35.0 / 384) + kv3 * (500.0 / 1113) + kv4 * (125.0 / 192) -
-                                     kv5 * (2187.0 / 6784) + kv6 * (11.0 / 84));
-            const Vec3 kx7 = vn, kv7 = f(xn, vn);
-            // Error: fifth minus fourth order.
-            auto err = [&](const Vec3& k1, const Vec3& k3, const Vec3& k4, const Vec3& k5, const Vec3& k6,
-                           const Vec3& k7) {
-                return h * (k1 * (71.0 / 57600) - k3 * (71.0 / 16695) + k4 * (71.0 / 1920) - k5 * (17253.0 / 339200) +
-                            k6 * (22.0 / 525) - k7 * (1.0 / 40));
-            };
-            const double e = std::max(norm(err(kx1, kx3, kx4, kx5, kx6, kx7)) / position_tolerance_m,
-                                      norm(err(kv1, kv3, kv4, kv5, kv6, kv7)) / velocity_tolerance_m_s);
-            const double factor = e > 0.0 ? std::clamp(0.9 * std::pow(e, -0.2), 0.2, 5.0) : 5.0;
-            if (e <= 1.0 || attempt > 60) {
-                x1 = xn;
-                v1 = vn;
-                a1 = kv7;
-                // Not shortened for accuracy at a kink: go on with the step it would have taken.
-                h_next = std::min(at_kink && attempt == 0 ? std::max(h * factor, h_free) : h * factor, max_piece_s);
-                break;
+        if (integrator_ == model::Integrator::dop853) {
+            for (int attempt = 0;; ++attempt) {
+                // DOP853: the same tolerances and controller, its error estimate of order 8 (exponent -1/8).
+                const Dop853Step s =
+                    dop853_step(gravity_, drag_, r, x, v, a0, h, position_tolerance_m, velocity_tolerance_m_s);
+                const double e = s.error;
+                const double factor =
+                    e > 0.0 ? std::clamp(0.9 * std::pow(e, -1.0 / dop853_error_exponent), 0.2, 5.0) : 5.0;
+                if (e <= 1.0 || attempt > 60) {
+                    x1 = s.x;
+                    v1 = s.v;
+                    a1 = f(x1, v1);
+                    h_next = std::min(at_kink && attempt == 0 ? std::max(h * factor, h_free) : h * factor, cap);
+                    break;
+                }
+                h *= factor;
             }
-            h *= factor;
+        } else {
+            for (int attempt = 0;; ++attempt) {
+                // Dormand-Prince 5(4): y' = (v, a(x, v)).
+                const Vec3 kx1 = v, kv1 = a0;
+                const Vec3 x2 = x + h * (kx1 * (1.0 / 5)), v2 = v + h * (kv1 * (1.0 / 5));
+                const Vec3 kx2 = v2, kv2 = f(x2, v2);
+                const Vec3 x3 = x + h * (kx1 * (3.0 / 40) + kx2 * (9.0 / 40));
+                const Vec3 v3 = v + h * (kv1 * (3.0 / 40) + kv2 * (9.0 / 40));
+                const Vec3 kx3 = v3, kv3 = f(x3, v3);
+                const Vec3 x4 = x + h * (kx1 * (44.0 / 45) - kx2 * (56.0 / 15) + kx3 * (32.0 / 9));
+                const Vec3 v4 = v + h * (kv1 * (44.0 / 45) - kv2 * (56.0 / 15) + kv3 * (32.0 / 9));
+                const Vec3 kx4 = v4, kv4 = f(x4, v4);
+                const Vec3 x5 = x + h * (kx1 * (19372.0 / 6561) - kx2 * (25360.0 / 2187) + kx3 * (64448.0 / 6561) -
+                                         kx4 * (212.0 / 729));
+                const Vec3 v5 = v + h * (kv1 * (19372.0 / 6561) - kv2 * (25360.0 / 2187) + kv3 * (64448.0 / 6561) -
+                                         kv4 * (212.0 / 729));
+                const Vec3 kx5 = v5, kv5 = f(x5, v5);
+                const Vec3 x6 = x + h * (kx1 * (9017.0 / 3168) - kx2 * (355.0 / 33) + kx3 * (46732.0 / 5247) +
+                                         kx4 * (49.0 / 176) - kx5 * (5103.0 / 18656));
+                const Vec3 v6 = v + h * (kv1 * (9017.0 / 3168) - kv2 * (355.0 / 33) + kv3 * (46732.0 / 5247) +
+                                         kv4 * (49.0 / 176) - kv5 * (5103.0 / 18656));
+                const Vec3 kx6 = v6, kv6 = f(x6, v6);
+                const Vec3 xn = x + h * (kx1 * (35.0 / 384) + kx3 * (500.0 / 1113) + kx4 * (125.0 / 192) -
+                                         kx5 * (2187.0 / 6784) + kx6 * (11.0 / 84));
+                const Vec3 vn = v + h * (kv1 * (35.0 / 384) + kv3 * (500.0 / 1113) + kv4 * (125.0 / 192) -
+                                         kv5 * (2187.0 / 6784) + kv6 * (11.0 / 84));
+                const Vec3 kx7 = vn, kv7 = f(xn, vn);
+                // Error: fifth minus fourth order.
+                auto err = [&](const Vec3& k1, const Vec3& k3, const Vec3& k4, const Vec3& k5, const Vec3& k6,
+                               const Vec3& k7) {
+                    return h * (k1 * (71.0 / 57600) - k3 * (71.0 / 16695) + k4 * (71.0 / 1920) -
+                                k5 * (17253.0 / 339200) + k6 * (22.0 / 525) - k7 * (1.0 / 40));
+                };
+                const double e = std::max(norm(err(kx1, kx3, kx4, kx5, kx6, kx7)) / position_tolerance_m,
+                                          norm(err(kv1, kv3, kv4, kv5, kv6, kv7)) / velocity_tolerance_m_s);
+                const double factor = e > 0.0 ? std::clamp(0.9 * std::pow(e, -0.2), 0.2, 5.0) : 5.0;
+                if (e <= 1.0 || attempt > 60) {
+                    x1 = xn;
+                    v1 = vn;
+                    a1 = kv7;
+                    // Not shortened for accuracy at a kink: go on with the step it would have taken.
+                    h_next = std::min(at_kink && attempt == 0 ? std::max(h * factor, h_free) : h * factor, max_piece_s);
+                    break;
+                }
+                h *= factor;
+            }
         }
     }
     DragPiece p;

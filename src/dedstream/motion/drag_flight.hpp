@@ -6,9 +6,10 @@
 // states (position, velocity, acceleration) at its ends: C2 along the path,
 // evaluated in closed form, and its crossings of planes and cell walls are
 // found exactly (to 1e-13 of the piece: quintic.hpp, Bernstein subdivision
-// and Newton). The ends come from an adaptive Dormand-Prince 5(4) step
-// (per-step error below 1e-11 m and 1e-8 m/s; a step ends just past a kink
-// of the flow), or from the closed form for Stokes drag in a uniform gas
+// and Newton). The ends come from an adaptive Dormand-Prince 5(4) step, or
+// Hairer's DOP853 (gas.integrator; motion/dop853.hpp), either with per-step
+// error below 1e-11 m and 1e-8 m/s and a step ending just past a kink of the
+// flow, or from the closed form for Stokes drag in a uniform gas
 // (exponential relaxation). A path is a pure function of its anchor state and
 // radius: every piece follows from the previous one alone, so an engine that
 // renews pieces as time goes on and an observer that walks them from the
@@ -53,7 +54,7 @@ struct AccelerationBox {
 class DragFlightLaw {
 public:
     DragFlightLaw(const Vec3& gravity_m_s2, Drag drag, double max_grain_speed_m_s, double min_radius_m,
-                  double max_radius_m);
+                  double max_radius_m, model::Integrator integrator = model::Integrator::dopri5);
 
     const Vec3& gravity() const { return gravity_; }
     const Drag& drag() const { return drag_; }
@@ -104,8 +105,13 @@ public:
     // Stokes drag in a uniform gas: the exact state a time tau after (x, v).
     FlightState stokes_uniform(const Vec3& x, const Vec3& v, double radius_m, double tau) const;
     bool closed_form() const { return closed_form_; }
+    model::Integrator integrator() const { return integrator_; }
 
     static constexpr double max_piece_s = 1e-4;  // keeps the interpolant within 1e-11 m of the path
+    // DOP853's steps are long enough for the quintic interpolant's velocity
+    // error to bind instead (5e-7 m/s against scipy at 0.1 ms pieces in the
+    // jets, 5e-8 m/s at 70 us: tests/gas/tabulated_flow_test.cpp).
+    static constexpr double max_piece_dop853_s = 7e-5;
 
 private:
     DragPiece piece_from(double t, const Vec3& x, const Vec3& v, const Vec3& a, double radius_m, double h_try,
@@ -115,6 +121,7 @@ private:
     double acceleration_bound_;
     bool closed_form_;
     Vec3 uniform_velocity_;
+    model::Integrator integrator_;
 };
 
 // A free path under drag integrated ahead (for the fast engine): its pieces
