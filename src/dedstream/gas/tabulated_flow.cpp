@@ -186,10 +186,12 @@ std::shared_ptr<const motion::GasFlow> tabulated_jets_of(const model::Case& c, s
                            j.axis.x, j.axis.y, j.axis.z, j.exit_speed_m_s, j.diameter_m, j.core_diameters, j.spreading);
     if (const auto& w = exact->impingement())
         key += fmt::format(" wall {:a} {:a} {:a} {:a}", w->wall_z_m, w->height_m, w->axis_speed_m_s, w->half_width_m);
+    // Held while a table is built: a second asker of the same one waits for it rather than building it again.
     static std::mutex mutex;
     static std::map<std::string, std::weak_ptr<const TabulatedFlow>> made;
     const std::lock_guard<std::mutex> lock(mutex);
     if (auto kept = made[key].lock()) return kept;
+    std::erase_if(made, [](const auto& entry) { return entry.second.expired(); });  // a sweep's earlier cases
     auto table = std::make_shared<const TabulatedFlow>(std::move(exact), lo, hi, h);
     made[key] = table;
     return table;

@@ -2,13 +2,15 @@
 // The jets' velocity tabulated once per run (gas.jets_table_um): a tricubic
 // B-spline (C2) interpolating the exact JetsFlow at the nodes of a regular grid
 // over the stream's box, in place of the jets' exponentials at every
-// evaluation (docs/theory/gas.md#tabulated-jets). The kinks stay exact: cells
-// within `band_nodes` of a jet's exit plane, of the end of its core, of the
-// stagnation region's top or of the box's faces take the exact flow (a
-// spline across a jump rings, decaying by 2 - sqrt(3) = 0.27 a node), and
-// time_to_kink is the exact flow's, so the integrator still ends its steps
-// just past each kink. Where the table hands over to the exact flow the
-// velocity jumps by the interpolation error only.
+// evaluation (docs/theory/gas.md#integrators). The kinks stay exact: a
+// spline through a jump rings, decaying by 2 - sqrt(3) = 0.27 a node, so a
+// cell takes the exact flow where a jet's exit plane or the end of its core
+// rings by more than 1e-7 m/s, near the stagnation region's top, within
+// `band_nodes` of the box's faces and outside the box; and time_to_kink is
+// the exact flow's, so the integrator still ends its steps just past each
+// kink. Where the table hands over to the exact flow the velocity jumps by
+// the interpolation error only. Not faster than the exact jets (an
+// evaluation costs as much): docs/notes/2026-12-24-integrators.md.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -38,7 +40,7 @@ public:
     double spacing_m() const { return h_; }
     std::size_t nodes() const { return coefficients_.size(); }
 
-    static constexpr int band_nodes = 14;  // 0.27^12 of a jet's exit speed (~10 m/s) is 1e-6 m/s: beyond, the exact flow
+    static constexpr int band_nodes = 14;  // the faces' ringing: 0.27^12 of ~10 m/s is 1e-6 m/s
     static constexpr double default_max_bytes = 2.0 * 1024 * 1024 * 1024;
 
 private:
