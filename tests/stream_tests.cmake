@@ -36,6 +36,11 @@ set(DEDSTREAM_STREAM_TESTS
     # Whole runs checked against a brute-force rendering, a closed form over a stream or a serial run (the
     # sanitizer stage's longest after the list above: 5-11 s each under ASan; their pieces have unit tests).
     Camera.WidthsMatchABruteForceRenderingOfTheSamePaths
+    # The drag variants (gas.integrator, gas.jets_table_um): whole runs, and tables of 10^6-10^7 nodes (2-8 s
+    # each, 0.3 GB; TabulatedJets.KinksAndTheOutsideAreExact and the DOP853 tests against scipy stay in every build).
+    TabulatedJets.VariantsFollowTheDefaultOnAShortStream
+    TabulatedJets.PathsInTheJetsAgreeWithScipy
+    TabulatedJets.InterpolationErrorIsBelowTheStepTolerance
     LaserAttenuation.EnergyBalanceClosesInADivergingBeam
     LaserAttenuation.EnergyBalanceClosesWithinOnePartInAThousand
     Trajectories.UnderDragTheKeptCrossingsAreTheSearchedOnes
