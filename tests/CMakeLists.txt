@@ -31,7 +31,12 @@ function(dedstream_test_executable target)
   # The suite's own code (checks, references, brute force) at -O1 in a release build, the library it tests at -O3
   # as users get it: the test files compile in 28 % less time (most of CI's test stage is this build), and their
   # results are the same (IEEE arithmetic on SSE2, no FMA contraction at the default -march, at any -O).
-  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # GCC 12 at -O1 reports std::string's inlined copies as out of bounds (-Warray-bounds, -Wstringop-overflow;
+  # its PR 105651: false positives in operator+ of string temporaries, not seen at -O3); the sanitizer build,
+  # which runs the suite under ASan, is the check of real ones.
+  target_compile_options(
+      ${target} PRIVATE $<$<CONFIG:Release>:-O1>
+                        $<$<AND:$<CONFIG:Release>,$<CXX_COMPILER_ID:GNU>>:-Wno-array-bounds -Wno-stringop-overflow>)
   if(DEDSTREAM_PCH)
     target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <toml++/toml.h>
                               <fmt/format.h> <vector> <string> <filesystem>)
