@@ -10,6 +10,8 @@
 #   distributed  sweeps across processes: --shard and mpirun (tests/app/distributed_test.sh)
 #   install      cmake --install and a project built against it (tests/install)
 #   docs         the documentation: the key reference is current, the site and manual page build
+#   validation   a second label on the stream tier's long validations (tests/stream_tests.cmake): the release
+#                preset (the README's test command, CI) leaves them out; `ctest --preset validation` runs them
 # The stream tier is a list of exact test names (tests/stream_tests.cmake): GoogleTest's tests are known only when
 # the executable is built, so the suite is discovered twice, each time with a filter, each with its label and
 # COST (ctest starts the costly first: a clean build has no timings of its own); a name on the list that the

@@ -16,3 +16,14 @@ if(DEFINED dedstream_stream_tests)  # (not yet when dedstream_tests is not built
                         "(renamed or removed? correct the list)")
   endif()
 endif()
+# The long validations among them (tests/stream_tests.cmake) carry the label `validation` too: the release preset
+# leaves them out, the validation preset runs them.
+if(DEFINED dedstream_stream_tests)
+  foreach(name IN LISTS DEDSTREAM_VALIDATION_TESTS)
+    list(FIND DEDSTREAM_STREAM_TESTS "${name}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "tests/stream_tests.cmake: validation test ${name} is not in the stream tier")
+    endif()
+    set_tests_properties(${name} PROPERTIES LABELS "stream;validation")
+  endforeach()
+endif()

@@ -51,3 +51,12 @@ set(DEDSTREAM_STREAM_TESTS
     Slabs.UnderGasDragAgreesWithTheSerialRun
     # Every result against the recorded digests: bit identity is the release build's (36 s under ASan).
     GoldenOutputs.EveryResultIsBitIdenticalToTheRecordedOne)
+
+# Of the stream tier, the long validations: run on demand (`ctest --preset validation`), not by the release preset
+# that the README's test command and CI use. Every one's code stays covered there by shorter tests of the same
+# kind (under the jets: FastEngineGas.ContactFreeGrainsFollowTheReferenceEnginesPath, the brute-force checks that
+# no contact is missed, Substrate.FastEngineHasTheReferenceEnginesImpactsInTheJets).
+set(DEDSTREAM_VALIDATION_TESTS
+    # The fast engine against the reference engine on a stream in the jets, contacts and all (47 s: the reference
+    # engine steps 250 grains through the jets; fewer make its d86 and flux quantiles too coarse for the paired test).
+    FastEngineGas.StreamInTheJetsAgreesWithTheReferenceEngine)
