@@ -14,8 +14,15 @@ option(DEDSTREAM_BUILD_FUZZERS "Build the libFuzzer harnesses under tests/fuzz/ 
 option(DEDSTREAM_WERROR "Treat compiler warnings as errors" OFF)
 option(DEDSTREAM_PCH "Precompile the large third-party headers (toml++, JSON, CLI11, GoogleTest)" ON)
 set(DEDSTREAM_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined,float-cast-overflow")
+# Start-up (docs/performance.md, "Start-up and small runs"): loading and relocating libstdc++.so cost ~0.8 ms of every
+# call of dedstream, libgomp.so ~0.25 ms; build/dedstream links both statically (GCC's libstdc++.a and libgomp.a,
+# built position-independent). The unwinder stays shared (libgcc_s), as the plugins and the program share it.
+option(DEDSTREAM_STATIC_RUNTIME "Link build/dedstream with libstdc++ and libgomp statically" ON)
 
 # All dependencies are Debian packages (see scripts/install-deps.sh and README).
+# toml++'s headers: the library compiles its implementation once (src/dedstream/io/toml_implementation.cpp) rather
+# than linking Debian's libtomlplusplus.so, and fmt is used header-only rather than as libfmt.so: with libstdc++
+# linked statically (DEDSTREAM_STATIC_RUNTIME), neither then loads libstdc++.so at start-up.
 find_package(tomlplusplus REQUIRED)      # case files and --set values
 find_package(CLI11 REQUIRED)             # command line
 find_package(fmt REQUIRED)               # formatting of messages and numbers

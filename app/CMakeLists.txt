@@ -3,6 +3,19 @@ add_executable(dedstream main.cpp run_command.cpp collide_command.cpp sweep_comm
                          interrupt.cpp progress_bar.cpp number_options.cpp mpi_sweep.cpp
                          mpi_slabs.cpp)
 target_link_libraries(dedstream PRIVATE dedstream_lib CLI11::CLI11)
+# Start-up (top CMakeLists.txt, DEDSTREAM_STATIC_RUNTIME): libstdc++ and GCC's OpenMP runtime linked statically;
+# libgomp.a comes before the library's libgomp.so on the link line, which --as-needed then leaves out. Not under
+# sanitizers (their runtimes expect the shared libstdc++).
+if(DEDSTREAM_STATIC_RUNTIME AND NOT DEDSTREAM_SANITIZE AND NOT DEDSTREAM_BUILD_FUZZERS)
+  target_link_options(dedstream PRIVATE -static-libstdc++ LINKER:--as-needed)
+  if(DEDSTREAM_HAVE_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a OUTPUT_VARIABLE dedstream_libgomp_a
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(IS_ABSOLUTE "${dedstream_libgomp_a}")
+      target_link_libraries(dedstream PRIVATE ${dedstream_libgomp_a})
+    endif()
+  endif()
+endif()
 dedstream_defaults(dedstream)
 dedstream_link_time_optimised(dedstream)
 if(DEDSTREAM_PCH)

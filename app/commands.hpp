@@ -7,7 +7,8 @@
 namespace dedstream::app {
 
 // Registers the subcommand on `app`; the callback runs it. Returns the exit code
-// through `exit_code`.
+// through `exit_code`. An option's description quotes a key's allowed values as
+// "<allowed:KEY>", filled in when help is printed (main.cpp's formatter).
 void add_run_command(CLI::App& app, int& exit_code);
 void add_collide_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);

@@ -2,7 +2,9 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +13,7 @@
 #include "dedstream/core/input_error.hpp"
 #include "dedstream/core/plugin.hpp"
 #include "dedstream/gas/vtk_field.hpp"
+#include "dedstream/io/key_schema.hpp"
 #include "dedstream/version.hpp"
 
 namespace {
@@ -29,6 +32,29 @@ bool is_unknown_command(const CLI::App& app, int argc, char** argv) {
         if (sub->get_name() == argv[1]) return false;
     return true;
 }
+
+// An option's description may quote a key's allowed values as "<allowed:KEY>" (commands.hpp): they are filled in
+// from the key schema only when a help text is printed, as building the schema is a third of the instructions of a
+// call that prints none (`dedstream --version`, a run).
+class AllowedValuesFormatter : public CLI::Formatter {
+public:
+    std::string make_option_desc(const CLI::Option* option) const override {
+        std::string text = CLI::Formatter::make_option_desc(option);
+        for (std::size_t at = text.find(kAllowed); at != std::string::npos; at = text.find(kAllowed, at)) {
+            const std::size_t end = text.find('>', at);
+            if (end == std::string::npos) break;
+            const std::string key = text.substr(at + kAllowed.size(), end - at - kAllowed.size());
+            const dedstream::io::KeyDecl* decl = dedstream::io::find_key(key);
+            const std::string allowed = decl ? decl->allowed : "see dedstream keys " + key;
+            text.replace(at, end + 1 - at, allowed);
+            at += allowed.size();
+        }
+        return text;
+    }
+
+private:
+    static constexpr std::string_view kAllowed = "<allowed:";
+};
 
 // dedstream help [COMMAND]: the same text as --help.
 void add_help_command(CLI::App& app, int& exit_code) {
@@ -81,6 +107,7 @@ std::string version_text() {
 int main(int argc, char** argv) {
     CLI::App app{
         "dedstream: the powder stream of a coaxial DED nozzle (discrete outlets or an annular gap), grain by grain"};
+    app.formatter(std::make_shared<AllowedValuesFormatter>());  // before the commands, which inherit it
     app.set_version_flag("--version", version_text);
     app.require_subcommand(1);
     int exit_code = 0;

@@ -180,8 +180,7 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
     auto a = std::make_shared<ReproduceArgs>();
     CLI::App* cmd = app.add_subcommand("reproduce", "Run the paper's campaigns, draw Figs. 4-8, write report.md");
     cmd->add_option("--out", a->out_dir, "Output directory")->capture_default_str()->type_name("DIR");
-    cmd->add_option("--grains", a->grains,
-                    "Grains per run (powder.grains: " + io::find_key("powder.grains")->allowed + ")")
+    cmd->add_option("--grains", a->grains, "Grains per run (powder.grains: <allowed:powder.grains>)")
         ->capture_default_str()
         ->type_name("N");
     cmd->add_option("--figures", a->figures, "Which figures, e.g. 4,8")->capture_default_str();

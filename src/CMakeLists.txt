@@ -36,7 +36,14 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/version.hpp.in
 target_include_directories(dedstream_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dedstream_lib PUBLIC fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ZLIB::ZLIB)
+target_link_libraries(dedstream_lib PUBLIC fmt::fmt-header-only nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# toml++ without libtomlplusplus.so (top CMakeLists.txt): its headers, its implementation compiled in
+# io/toml_implementation.cpp (which must not take the precompiled toml++ header, compiled without it).
+get_target_property(dedstream_toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(dedstream_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${dedstream_toml_includes}>)
+target_compile_definitions(dedstream_lib PUBLIC TOML_HEADER_ONLY=0)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/io/toml_implementation.cpp PROPERTIES
+                            SKIP_PRECOMPILE_HEADERS ON)
 # The calibration's optimiser (calibrate/calibration.cpp only; the headers do not show it).
 target_link_libraries(dedstream_lib PRIVATE NLopt::nlopt)
 if(DEDSTREAM_HAVE_OPENMP)

@@ -214,3 +214,21 @@ def test_convergence_has_error_bars_and_names_the_dispersions(tmp_path, run_set)
     figure, _, _ = convergence.draw(c, None)
     assert "not available" in caption(figure)
     style.pyplot().close(figure)
+
+
+def test_the_same_figure_is_the_same_bytes_in_every_format(tmp_path):
+    """Two saves of one figure's data give identical files: no dates, no random SVG ids (camera_side.svg
+    differed between runs of the same case)."""
+    plt = style.pyplot()
+    digests = []
+    for attempt in ("a", "b"):
+        fig, ax = plt.subplots()
+        ax.plot([0, 1, 2], [1, 3, 2], label="grains")
+        ax.imshow(np.arange(12.0).reshape(3, 4), extent=(0, 2, 0, 3))   # a clip path and an image
+        ax.legend()
+        out = tmp_path / attempt
+        paths = style.save(fig, str(out), "same", dpi=50, formats=("svg", "pdf", "png"))
+        plt.close(fig)
+        digests.append([open(p, "rb").read() for p in paths])
+    for first, second, ext in zip(digests[0], digests[1], ("svg", "pdf", "png")):
+        assert first == second, f"the two {ext} files differ"

@@ -21,6 +21,10 @@ PNG_DPI = 300
 FORMATS = ("png", "pdf")   # what save() writes by default; `dedstream plot` asks for PNG and SVG
 
 
+# The dates matplotlib would write into a file (so that two runs' figures of the same data are the same bytes).
+REPRODUCIBLE_METADATA = {"svg": {"Date": None}, "pdf": {"CreationDate": None}}
+
+
 def pyplot():
     import matplotlib
     matplotlib.use("Agg")
@@ -31,6 +35,8 @@ def pyplot():
         "figure.dpi": 100, "savefig.dpi": PNG_DPI, "axes.linewidth": 0.7,
         "lines.linewidth": 1.3, "pdf.fonttype": 42, "font.family": "DejaVu Sans",
         "mathtext.fontset": "dejavusans",
+        # The same data, the same files: SVG ids from a fixed salt, and no creation dates (save()).
+        "svg.hashsalt": "dedstream",
     })
     return plt
 
@@ -64,7 +70,7 @@ def save(figure, outdir, name, dpi=PNG_DPI, formats=FORMATS):
     paths = []
     for ext in formats:
         p = os.path.join(outdir, f"{name}.{ext}")
-        figure.savefig(p, bbox_inches=box, dpi=dpi)
+        figure.savefig(p, bbox_inches=box, dpi=dpi, metadata=REPRODUCIBLE_METADATA.get(ext))
         paths.append(p)
     return paths
 
