@@ -1,22 +1,16 @@
 #include "dedstream/io/run_directory.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <functional>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -24,6 +18,7 @@
 
 #include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
+#include "dedstream/io/holder_file.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/slabs.hpp"
 
@@ -46,68 +41,21 @@ std::optional<long> partial_pid(const std::string& name, const std::function<boo
     return std::stol(rest.substr(0, dot));
 }
 
-bool older_than_a_minute(const std::filesystem::path& p) {
-    std::error_code ec;
-    const auto written = std::filesystem::last_write_time(p, ec);
-    return !ec && std::filesystem::file_time_type::clock::now() - written > std::chrono::seconds(60);
-}
-
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-// The process's start in clock ticks after boot (field 22 of /proc/PID/stat; the command name, field 2, may
-// hold spaces and parentheses: counted from the last ')'), or -1.
-long long start_ticks_of(long long pid) {
-    const std::string stat = slurp(fmt::format("/proc/{}/stat", pid));
-    const std::size_t close = stat.rfind(')');
-    if (close == std::string::npos) return -1;
-    std::istringstream fields(stat.substr(close + 1));
-    std::string field;
-    for (int k = 3; k <= 22; ++k)
-        if (!(fields >> field)) return -1;
-    try {
-        return std::stoll(field);
-    } catch (const std::exception&) {
-        return -1;
-    }
-}
-
-std::string host_name() {
-    char name[256] = {};
-    return gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("unknown");
-}
-
-std::string boot_id() {
-    std::string id = slurp("/proc/sys/kernel/random/boot_id");
-    while (!id.empty() && std::isspace(static_cast<unsigned char>(id.back()))) id.pop_back();
-    return id;
-}
-
-// A name no other writer uses.
-std::string unique_suffix() {
-    static std::atomic<std::uint64_t> counter{0};
-    return fmt::format("{}.{}", getpid(), counter.fetch_add(1));
-}
-
 }  // namespace
 
 RunDirectoryLock::RunDirectoryLock(const std::filesystem::path& dir) : path_(dir / lock_name) {
-    const long long pid = getpid();
-    const nlohmann::json me = {{"pid", pid},
-                               {"host", host_name()},
-                               {"boot_id", boot_id()},
-                               {"start_ticks", start_ticks_of(pid)},
+    const ProcessIdentity self = ProcessIdentity::of_this_process();
+    const nlohmann::json me = {{"pid", self.pid},
+                               {"host", self.host},
+                               {"boot_id", self.boot_id},
+                               {"start_ticks", self.start_ticks},
                                {"since_unix_s", std::chrono::duration_cast<std::chrono::seconds>(
                                                     std::chrono::system_clock::now().time_since_epoch())
                                                     .count()}};
     text_ = me.dump() + "\n";
     for (int attempt = 0; attempt < 8; ++attempt) {
-        if (create()) return;
-        const std::string seen = slurp(path_);
+        if (create_file_exclusively(path_, text_, "lock")) return;
+        const std::string seen = read_whole_file(path_);
         const std::optional<std::string> holder = live_holder(seen);
         if (holder)
             throw CaseError(fmt::format(
@@ -115,7 +63,7 @@ RunDirectoryLock::RunDirectoryLock(const std::filesystem::path& dir) : path_(dir
                 "writes into at the same time; wait for that run, or choose another directory; if it is gone, "
                 "remove {})",
                 dir.string(), *holder, path_.string()));
-        take_over(seen);
+        remove_if_unchanged(path_, seen);  // its holder is gone: take it over (or try again)
     }
     throw CaseError(fmt::format("cannot write the run directory {}: its lock {} keeps changing hands", dir.string(),
                                 path_.string()));
@@ -123,31 +71,7 @@ RunDirectoryLock::RunDirectoryLock(const std::filesystem::path& dir) : path_(dir
 
 RunDirectoryLock::~RunDirectoryLock() {
     std::error_code ignored;  // taken over meanwhile: the new holder's to remove
-    if (slurp(path_) == text_) std::filesystem::remove(path_, ignored);
-}
-
-// The lock is written whole under a name only we use and linked into place (link fails if it exists: an
-// exclusive create, atomic on NFS too), so that it is never seen empty.
-bool RunDirectoryLock::create() const {
-    const std::filesystem::path mine = path_.string() + ".new." + unique_suffix();
-    const int fd = ::open(mine.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
-    if (fd < 0)
-        throw std::runtime_error(fmt::format("cannot create the lock {}: {}", path_.string(), std::strerror(errno)));
-    const bool written = ::write(fd, text_.data(), text_.size()) == static_cast<ssize_t>(text_.size());
-    const int write_errno = errno;
-    ::close(fd);
-    if (!written) {
-        std::filesystem::remove(mine);
-        throw std::runtime_error(
-            fmt::format("cannot write the lock {}: {}", path_.string(), std::strerror(write_errno)));
-    }
-    const bool linked = ::link(mine.c_str(), path_.c_str()) == 0;
-    const int link_errno = errno;
-    std::filesystem::remove(mine);
-    if (!linked && link_errno != EEXIST)
-        throw std::runtime_error(
-            fmt::format("cannot create the lock {}: {}", path_.string(), std::strerror(link_errno)));
-    return linked;
+    if (read_whole_file(path_) == text_) std::filesystem::remove(path_, ignored);
 }
 
 // "run pid 1234 on host h (since 2026-12-24 13:40:01 UTC)" while that run lives, else nothing: a lock of
@@ -157,36 +81,24 @@ std::optional<std::string> RunDirectoryLock::live_holder(const std::string& seen
     if (seen.empty()) return std::nullopt;  // gone meanwhile
     try {
         const nlohmann::json j = nlohmann::json::parse(seen);
-        const long long pid = j.at("pid").get<long long>(), ticks = j.at("start_ticks").get<long long>();
-        const std::string host = j.at("host").get<std::string>(), boot = j.at("boot_id").get<std::string>();
+        ProcessIdentity holder_process;
+        holder_process.pid = j.at("pid").get<std::int64_t>();
+        holder_process.start_ticks = j.at("start_ticks").get<std::int64_t>();
+        holder_process.host = j.at("host").get<std::string>();
+        holder_process.boot_id = j.at("boot_id").get<std::string>();
         const std::time_t since = j.at("since_unix_s").get<std::time_t>();
         char when[32] = "?";
         std::tm utc{};
         if (gmtime_r(&since, &utc)) std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S UTC", &utc);
-        const std::string holder = fmt::format("run pid {} on {} (since {})", pid, host, when);
-        if (host != host_name()) return holder;
-        const std::string now_boot = boot_id();
-        if (!boot.empty() && !now_boot.empty() && boot != now_boot) return std::nullopt;
-        const long long now_ticks = pid > 0 ? start_ticks_of(pid) : -1;
-        if (now_ticks >= 0) return ticks < 0 || now_ticks == ticks ? std::optional(holder) : std::nullopt;
-        if (std::filesystem::exists("/proc/self/stat")) return std::nullopt;  // /proc works: no such process
-        return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM ? std::optional(holder) : std::nullopt;
+        const std::string holder =
+            fmt::format("run pid {} on {} (since {})", holder_process.pid, holder_process.host, when);
+        if (holder_process.ended().value_or(false)) return std::nullopt;
+        return holder;
     } catch (const std::exception&) {
         // Not a lock of ours (a foreign file, a damaged one): held for a minute, as an unreadable sweep claim.
-        if (older_than_a_minute(path_)) return std::nullopt;
+        if (written_before(path_, unreadable_holder_file_age)) return std::nullopt;
         return fmt::format("an unreadable lock {}", path_.string());
     }
-}
-
-// Moves a stale lock aside under a name only we use; if what was moved is not the stale lock we read (a
-// fresh one replaced it in between) it is put back.
-void RunDirectoryLock::take_over(const std::string& seen) const {
-    const std::filesystem::path aside = path_.string() + ".stale." + unique_suffix();
-    if (std::rename(path_.c_str(), aside.c_str()) != 0) return;  // gone meanwhile: try again
-    if (slurp(aside) != seen) [[maybe_unused]]
-        const int ignored = ::link(aside.c_str(), path_.c_str());
-    std::error_code ignored;
-    std::filesystem::remove(aside, ignored);
 }
 
 std::size_t remove_abandoned_partials(const std::filesystem::path& dir) {
@@ -215,7 +127,8 @@ std::size_t remove_abandoned_partials(const std::filesystem::path& dir) {
             // another host of a shared directory cannot be asked).
             const bool writer_gone =
                 *pid != static_cast<long>(getpid()) && ::kill(static_cast<pid_t>(*pid), 0) != 0 && errno == ESRCH;
-            if ((writer_gone || older_than_a_minute(f)) && std::filesystem::remove(f, ignored)) ++removed;
+            if ((writer_gone || written_before(f, unreadable_holder_file_age)) && std::filesystem::remove(f, ignored))
+                ++removed;
         }
     }
     return removed;

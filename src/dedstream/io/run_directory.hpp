@@ -32,9 +32,7 @@ public:
     RunDirectoryLock& operator=(const RunDirectoryLock&) = delete;
 
 private:
-    bool create() const;
     std::optional<std::string> live_holder(const std::string& seen) const;
-    void take_over(const std::string& seen) const;
     std::filesystem::path path_;
     std::string text_;
 };

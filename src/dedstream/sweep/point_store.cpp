@@ -1,99 +1,21 @@
 #include "dedstream/sweep/point_store.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <cstring>
+#include <chrono>
 #include <fstream>
 #include <initializer_list>
-#include <sstream>
-#include <stdexcept>
 #include <string_view>
 #include <vector>
 
-#include <fmt/format.h>
-
+#include "dedstream/io/holder_file.hpp"
 #include "dedstream/io/results.hpp"
 #include "dedstream/simulation.hpp"
 
 namespace dedstream::sweep {
 
-namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    if (!f) return {};
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-std::string trimmed(std::string s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-    return s;
-}
-
-std::string host_name() {
-    char name[256] = {};
-    if (gethostname(name, sizeof name - 1) != 0) return "unknown";
-    return name;
-}
-
-// Field 22 of /proc/PID/stat: the process's start, in clock ticks after boot.
-// The command name (field 2) may hold spaces and parentheses: count from the last ')'.
-std::int64_t start_ticks_of(std::int64_t pid) {
-    const std::string stat = slurp(fmt::format("/proc/{}/stat", pid));
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) return -1;
-    std::istringstream fields(stat.substr(close + 1));
-    std::string field;
-    for (int k = 3; k <= 22; ++k)
-        if (!(fields >> field)) return -1;
-    try {
-        return std::stoll(field);
-    } catch (const std::exception&) {
-        return -1;
-    }
-}
-
-bool process_alive(std::int64_t pid, std::int64_t start_ticks) {
-    if (pid <= 0) return false;
-    const std::int64_t now = start_ticks_of(pid);
-    if (now >= 0) return start_ticks < 0 || now == start_ticks;    // a reused pid started later
-    if (std::filesystem::exists("/proc/self/stat")) return false;  // /proc works: no such process
-    return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
-}
-
-// A name no other writer uses, for moving a stale claim aside.
-std::string unique_suffix() {
-    static std::atomic<std::uint64_t> counter{0};
-    return fmt::format("{}.{}", getpid(), counter.fetch_add(1));
-}
-
-// An unreadable claim (its writer died between creating and filling it) is
-// stale once it has been empty this long.
-constexpr auto unfinished_claim_age = std::chrono::seconds(60);
-
-bool older_than(const std::filesystem::path& p, std::chrono::seconds age) {
-    std::error_code ec;
-    const auto written = std::filesystem::last_write_time(p, ec);
-    if (ec) return false;
-    return std::filesystem::file_time_type::clock::now() - written > age;
-}
-
-}  // namespace
-
 ClaimOwner ClaimOwner::of_this_process() {
     ClaimOwner o;
-    o.pid = getpid();
-    o.host = host_name();
-    o.boot_id = trimmed(slurp("/proc/sys/kernel/random/boot_id"));
-    o.start_ticks = start_ticks_of(o.pid);
+    static_cast<io::ProcessIdentity&>(o) = io::ProcessIdentity::of_this_process();
     o.claimed_unix_s =
         std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     return o;
@@ -143,30 +65,19 @@ std::optional<nlohmann::json> PointStore::load(const SweepPoint& point) const {
 }
 
 bool PointStore::is_stale(const ClaimOwner& owner) const {
-    const bool same_host = owner.host == me_.host;
-    if (same_host && !owner.boot_id.empty() && !me_.boot_id.empty() && owner.boot_id != me_.boot_id)
-        return true;  // claimed before this host's last reboot
-    if (same_host) return !process_alive(owner.pid, owner.start_ticks);
-    const std::int64_t now =
+    if (const std::optional<bool> ended = owner.ended()) return *ended;
+    const std::int64_t now =  // another host's: believed until the timeout
         std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     return now - owner.claimed_unix_s > foreign_claim_timeout_.count();
 }
 
-// Moves a stale claim aside under a name only we use, then checks that what
-// we moved is the stale claim we read (and not a fresh one that replaced it
-// in between, which is put back). True if the claim is gone: try again.
+// A stale claim (or one unreadable for a minute) is removed, unless a fresh one replaced it meanwhile. True if the
+// claim is gone: try again.
 bool PointStore::take_over_if_stale(const std::filesystem::path& claim) {
-    const std::string seen = slurp(claim);
+    const std::string seen = io::read_whole_file(claim);
     const std::optional<ClaimOwner> owner = ClaimOwner::from_json(seen);
-    if (owner ? !is_stale(*owner) : !older_than(claim, unfinished_claim_age)) return false;
-    const std::filesystem::path aside = claim.string() + ".stale." + unique_suffix();
-    if (std::rename(claim.c_str(), aside.c_str()) != 0) return errno == ENOENT;  // someone else took it
-    const bool was_stale = slurp(aside) == seen;
-    // A fresh claim slipped in: put it back (if a third worker claimed meanwhile, two run the point).
-    if (!was_stale) [[maybe_unused]]
-        const int ignored = link(aside.c_str(), claim.c_str());
-    std::filesystem::remove(aside);
-    return was_stale;
+    if (owner ? !is_stale(*owner) : !io::written_before(claim, io::unreadable_holder_file_age)) return false;
+    return io::remove_if_unchanged(claim, seen);
 }
 
 PointStore::Claim PointStore::claim(const SweepPoint& p) {
@@ -186,33 +97,12 @@ PointStore::Claim PointStore::claim(const SweepPoint& p) {
     return Claim::busy;
 }
 
-// The claim is written whole under a name only we use and linked into place
-// (link fails if the claim exists: the exclusive create, atomic on NFS too),
-// so that it is never seen empty: a worker killed between creating a claim
-// and filling it would otherwise leave one that looks busy for a minute.
+// The claim is created whole and exclusively (io/holder_file.hpp), so that it is never seen empty: a worker killed
+// between creating a claim and filling it would otherwise leave one that looks busy for a minute.
 bool PointStore::create_claim(const std::filesystem::path& path) const {
     ClaimOwner mine = me_;
     mine.claimed_unix_s = ClaimOwner::of_this_process().claimed_unix_s;
-    const std::string text = mine.to_json().dump() + "\n";
-    const std::filesystem::path mine_path = path.string() + ".new." + unique_suffix();
-    const int fd = ::open(mine_path.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0644);
-    if (fd < 0)
-        throw std::runtime_error(fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(errno)));
-    const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-    const int write_errno = errno;
-    ::close(fd);
-    if (!written) {
-        std::filesystem::remove(mine_path);
-        throw std::runtime_error(
-            fmt::format("cannot write the claim {}: {}", path.string(), std::strerror(write_errno)));
-    }
-    const bool linked = ::link(mine_path.c_str(), path.c_str()) == 0;
-    const int link_errno = errno;
-    std::filesystem::remove(mine_path);
-    if (!linked && link_errno != EEXIST)
-        throw std::runtime_error(
-            fmt::format("cannot create the claim {}: {}", path.string(), std::strerror(link_errno)));
-    return linked;
+    return io::create_file_exclusively(path, mine.to_json().dump() + "\n", "claim");
 }
 
 namespace {
@@ -248,8 +138,8 @@ std::size_t PointStore::remove_abandoned_temporaries() const {
              !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
             const std::filesystem::path& f = it->path();
             std::error_code ignored;  // gone meanwhile, or not ours to remove: left
-            if (abandoned(f, in_points) && it->is_regular_file(ignored) && older_than(f, unfinished_claim_age) &&
-                std::filesystem::remove(f, ignored))
+            if (abandoned(f, in_points) && it->is_regular_file(ignored) &&
+                io::written_before(f, io::unreadable_holder_file_age) && std::filesystem::remove(f, ignored))
                 ++removed;
         }
     }
@@ -264,7 +154,7 @@ void PointStore::store(const SweepPoint& p, const nlohmann::json& record) {
 void PointStore::release(const SweepPoint& p) {
     std::error_code ignored;  // a claim taken over meanwhile is someone else's to remove
     const std::filesystem::path path = claim_path(p);
-    const std::optional<ClaimOwner> owner = ClaimOwner::from_json(slurp(path));
+    const std::optional<ClaimOwner> owner = ClaimOwner::from_json(io::read_whole_file(path));
     if (owner && owner->pid == me_.pid && owner->host == me_.host) std::filesystem::remove(path, ignored);
 }
 

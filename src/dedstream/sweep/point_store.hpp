@@ -31,16 +31,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dedstream/io/holder_file.hpp"
 #include "dedstream/sweep/sweep_spec.hpp"
 
 namespace dedstream::sweep {
 
-// Who holds a claim.
-struct ClaimOwner {
-    std::int64_t pid = 0;
-    std::string host;
-    std::string boot_id;            // /proc/sys/kernel/random/boot_id: pids restart at a reboot
-    std::int64_t start_ticks = -1;  // the process's start (/proc/PID/stat): pids are reused
+// Who holds a claim: the process, and when it claimed the point.
+struct ClaimOwner : io::ProcessIdentity {
     std::int64_t claimed_unix_s = 0;
 
     static ClaimOwner of_this_process();
