@@ -62,9 +62,11 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME dedstream)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME dedstream-dev)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
-# The shared libraries of the binary (libz, libnlopt, libc; libstdc++ and libgomp are static) and of the plugins (VTK's, libopenmpi) from
-# dpkg-shlibdeps.
+# The shared libraries of the binary (libz, libc; libstdc++ and libgomp are static) and of the plugins (VTK's,
+# libopenmpi) from dpkg-shlibdeps; NLopt, which `dedstream calibrate` loads by its soname, named here (shlibdeps
+# sees only what is linked).
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "libnlopt0")
 # Python 3 with numpy, scipy and matplotlib draw the figures of `reproduce` and `plot`; runs need none of it.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "python3-numpy, python3-scipy, python3-matplotlib")
 # The static library's public dependencies are header libraries (fmt header-only, toml++'s declarations: its

@@ -44,8 +44,22 @@ target_include_directories(dedstream_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${dedst
 target_compile_definitions(dedstream_lib PUBLIC TOML_HEADER_ONLY=0)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/io/toml_implementation.cpp PROPERTIES
                             SKIP_PRECOMPILE_HEADERS ON)
-# The calibration's optimiser (calibrate/calibration.cpp only; the headers do not show it).
-target_link_libraries(dedstream_lib PRIVATE NLopt::nlopt)
+# The calibration's optimiser, NLopt: its header, and the shared library loaded on first use by its soname
+# (calibrate/nlopt_library.cpp), so that no call but `dedstream calibrate` loads it.
+get_target_property(dedstream_nlopt_includes NLopt::nlopt INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(dedstream_lib SYSTEM PRIVATE ${dedstream_nlopt_includes})
+get_target_property(dedstream_nlopt_configs NLopt::nlopt IMPORTED_CONFIGURATIONS)
+foreach(config IN LISTS dedstream_nlopt_configs)
+  get_target_property(dedstream_nlopt_soname NLopt::nlopt IMPORTED_SONAME_${config})
+  if(dedstream_nlopt_soname)
+    break()
+  endif()
+endforeach()
+if(NOT dedstream_nlopt_soname)
+  message(FATAL_ERROR "dedstream: NLopt's shared library has no soname in its CMake package")
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/calibrate/nlopt_library.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "DEDSTREAM_NLOPT_SONAME=\"${dedstream_nlopt_soname}\"")
 if(DEDSTREAM_HAVE_OPENMP)
   target_link_libraries(dedstream_lib PRIVATE OpenMP::OpenMP_CXX)  # core/parallel.hpp
 endif()

@@ -9,8 +9,8 @@
 #include <utility>
 
 #include <fmt/format.h>
-#include <nlopt.h>
 
+#include "dedstream/calibrate/nlopt_library.hpp"
 #include "dedstream/core/constants.hpp"
 #include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
@@ -239,25 +239,26 @@ FitOutcome fit(Objective& objective, const Problem& p, const Settings& s, std::v
             } catch (...) {
                 // An exception must not cross NLopt's C frames: keep it, stop, rethrow after.
                 st->error = std::current_exception();
-                nlopt_force_stop(st->opt);
+                nlopt_library().force_stop(st->opt);
                 return std::numeric_limits<double>::max();
             }
         }
     };
-    nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, n);
+    const NloptLibrary& nlopt = nlopt_library();
+    nlopt_opt opt = nlopt.create(NLOPT_LN_BOBYQA, n);
     state.opt = opt;
     std::vector<double> lb(n, 0.0), ub(n, 1.0), tol(n, s.x_tolerance), u(n);
     for (unsigned i = 0; i < n; ++i)
         u[i] = std::clamp((start[i] - p.fits[i].lo) / (p.fits[i].hi - p.fits[i].lo), 0.0, 1.0);
-    nlopt_set_lower_bounds(opt, lb.data());
-    nlopt_set_upper_bounds(opt, ub.data());
-    nlopt_set_min_objective(opt, &Call::f, &state);
-    nlopt_set_initial_step(opt, initial_step.data());
-    nlopt_set_xtol_abs(opt, tol.data());
-    nlopt_set_maxeval(opt, s.max_evaluations);
+    nlopt.set_lower_bounds(opt, lb.data());
+    nlopt.set_upper_bounds(opt, ub.data());
+    nlopt.set_min_objective(opt, &Call::f, &state);
+    nlopt.set_initial_step(opt, initial_step.data());
+    nlopt.set_xtol_abs(opt, tol.data());
+    nlopt.set_maxeval(opt, s.max_evaluations);
     double minimum = 0.0;
-    const nlopt_result result = nlopt_optimize(opt, u.data(), &minimum);
-    nlopt_destroy(opt);
+    const nlopt_result result = nlopt.optimize(opt, u.data(), &minimum);
+    nlopt.destroy(opt);
     if (state.error) std::rethrow_exception(state.error);
     if (result < 0 || !state.have)
         throw std::runtime_error(fmt::format("calibrate: NLopt's BOBYQA failed (code {})", static_cast<int>(result)));
@@ -567,7 +568,7 @@ Calibration calibrate(const Problem& p, const Settings& s) {
     }
     Calibration out;
     out.seed = s.seed;
-    out.algorithm = nlopt_algorithm_name(NLOPT_LN_BOBYQA);
+    out.algorithm = nlopt_library().algorithm_name(NLOPT_LN_BOBYQA);
     const FitOutcome best = fit(objective, p, s, start, step, s.seed, "fit");
     out.fit_evaluations = best.evaluations;
     out.stopped = best.stopped;

@@ -2,9 +2,9 @@
 // Plugins: the parts of dedstream that need a large library of their own (VTK's
 // readers for gas fields, an MPI implementation for `mpirun -n N dedstream
 // sweep`) are shared modules loaded with dlopen on first use, so that a run
-// that needs neither (and `dedstream --version`) loads only libc, libm, libgcc_s,
-// libz and libnlopt (libstdc++ and libgomp are linked statically:
-// DEDSTREAM_STATIC_RUNTIME). A plugin is libdedstream_<name>.so;
+// that needs neither (and `dedstream --version`) loads only libc, libm, libgcc_s
+// and libz (libstdc++ and libgomp are linked statically: DEDSTREAM_STATIC_RUNTIME;
+// NLopt is loaded by `dedstream calibrate`: calibrate/nlopt_library.hpp). A plugin is libdedstream_<name>.so;
 // its entry points are extern "C" functions found by name (dlsym). It is built
 // from the same sources as the program that loads it: `dedstream_plugin_abi()`
 // must return plugin_abi(), else it is refused (a plugin of another version).
