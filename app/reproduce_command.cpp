@@ -72,15 +72,17 @@ ReproduceNumbers numbers_of(const ReproduceArgs& a) {
     return n;
 }
 
+// "none": no figure of the paper (then --studies names what to run).
 std::vector<int> parse_figures(const std::string& text) {
     std::vector<int> out;
+    if (text == "none") return out;
     std::stringstream in(text);
     std::string item;
     while (std::getline(in, item, ',')) {
         if (item != "4" && item != "5" && item != "6" && item != "7" && item != "8")
             throw io::CaseError(
                 fmt::format("invalid value for --figures: {} (allowed: a comma-separated list of 4, 5, "
-                            "6, 7, 8)",
+                            "6, 7, 8, or none)",
                             text));
         if (std::find(out.begin(), out.end(), std::stoi(item)) != out.end())
             throw io::CaseError(
@@ -89,7 +91,7 @@ std::vector<int> parse_figures(const std::string& text) {
                             text, item));
         out.push_back(std::stoi(item));
     }
-    if (out.empty()) throw io::CaseError("invalid value for --figures: empty (allowed: e.g. 4,5,6,7,8)");
+    if (out.empty()) throw io::CaseError("invalid value for --figures: empty (allowed: e.g. 4,5,6,7,8, or none)");
     return out;
 }
 
@@ -126,6 +128,9 @@ int reproduce(const ReproduceArgs& a) {
     o.out_dir = a.out_dir;
     o.figures = parse_figures(a.figures);
     o.studies = a.studies == "none" ? std::vector<std::string>{} : parse_studies(a.studies);
+    if (o.figures.empty() && o.studies.empty())
+        throw io::CaseError(
+            "invalid values for --figures and --studies: none and none (allowed: at least one figure or study)");
     for (const auto& r : sweep::check_reproduce_overrides(a.sets, o.figures, o.studies))
         for (const auto& campaign : r.not_applied_in)
             if (!a.quiet)
@@ -183,7 +188,7 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
     cmd->add_option("--grains", a->grains, "Grains per run (powder.grains: <allowed:powder.grains>)")
         ->capture_default_str()
         ->type_name("N");
-    cmd->add_option("--figures", a->figures, "Which figures, e.g. 4,8")->capture_default_str();
+    cmd->add_option("--figures", a->figures, "Which figures, e.g. 4,8, or none")->capture_default_str();
     cmd->add_option("--studies", a->studies,
                     "Which studies beyond the paper: workplane, batch_size, models, gas, laser (gas and laser not in "
                     "the default), or none")

@@ -109,3 +109,14 @@ def test_quiet_prints_nothing_and_loud_says_what_it_wrote(tmp_path):
 def test_quiet_still_reports_errors(tmp_path):
     proc = run_cli(tmp_path, "--quiet")
     assert proc.returncode == 2 and "not a dedstream result directory" in proc.stderr
+
+
+def test_figures_none_draws_no_paper_figure_and_still_reports(tmp_path):
+    """--figures none (dedstream reproduce --figures none --studies ...): the studies and report.md only."""
+    root = tmp_path / "out"
+    ref = synthetic.make_reproduce(str(root))
+    proc = run_cli(root, "--reference", ref, "--dpi", "60", "--figures", "none", "--studies", "none")
+    assert proc.returncode == 0, proc.stderr
+    assert os.path.getsize(os.path.join(root, "report.md")) > 0
+    drawn = [n for n in os.listdir(root) if n.startswith("fig") and n.endswith(".png")]
+    assert drawn == [], drawn

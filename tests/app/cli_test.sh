@@ -146,6 +146,8 @@ check sweep_bad_key 2 'unknown key powder.size' -- "$bin" sweep "$tmp/s.toml" --
 check sweep_empty_shard 2 'invalid value for \-\-shard:  \(allowed: K/N' -- "$bin" sweep "$tmp/s.toml" --out "$tmp/sweep3" --shard ''
 check reproduce_empty_studies 2 'invalid value for \-\-studies: empty' -- "$bin" reproduce --out "$tmp/rep0" --studies ''
 check reproduce_twice 2 '4 is listed twice' -- "$bin" reproduce --out "$tmp/rep0" --figures 4,4
+check reproduce_nothing 2 'invalid values for --figures and --studies: none and none \(allowed: at least one figure or study\)' -- \
+    "$bin" reproduce --out "$tmp/rep0" --figures none --studies none
 # --output adds an output (as observe.outputs); an unknown one is refused naming the key.
 check run_output 0 '' -- "$bin" run --quiet --out "$tmp/dens" --output density --set powder.grains=60
 [ -s "$tmp/dens/samples.csv" ] && [ -s "$tmp/dens/contacts.csv" ] && grep -q 'outputs = \["contacts", "density"\]' "$tmp/dens/case.toml" &&

@@ -41,12 +41,14 @@ def process_start_time():
 def parse_figures(text):
     if text.strip().lower() in ("all", ""):
         return set(ALL_FIGURES)
+    if text.strip().lower() == "none":   # only the studies (dedstream reproduce --figures none)
+        return set()
     out = set()
     for tok in text.split(","):
         tok = tok.strip().lower().removeprefix("fig")
         if tok and tok not in {str(n) for n in ALL_FIGURES}:
             raise argparse.ArgumentTypeError(f"invalid value for --figures: {text} (allowed: a comma-separated "
-                                             "list of 4, 5, 6, 7, 8, or all)")
+                                             "list of 4, 5, 6, 7, 8, all, or none)")
         if tok:
             out.add(int(tok))
     return out
