@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
@@ -117,9 +118,9 @@ TEST(Waist, TheResamplesAreTheSameWhateverIsAskedOfThem) {
     for (std::uint32_t i = 0; i < 100; ++i) {
         p.r2.push_back(1e-8 * i);
         p.sample_index.push_back(i);
-        p.mass_kg.push_back(1.0);
     }
-    const auto a = resampled_d86({p}, 100, 7, 50), b = resampled_d86({p, p}, 100, 7, 50);
+    const std::vector<double> mass(100, 1.0);
+    const auto a = resampled_d86({p}, mass, 7, 50), b = resampled_d86({p, p}, mass, 7, 50);
     for (std::size_t k = 0; k < 50; ++k) {
         EXPECT_EQ(a[k][0], b[k][0]);
         EXPECT_EQ(b[k][0], b[k][1]) << "the same weights at every plane";
@@ -128,23 +129,28 @@ TEST(Waist, TheResamplesAreTheSameWhateverIsAskedOfThem) {
     EXPECT_NE(a[0][0], a[1][0]) << "resamples differ";
 }
 
-// The resamples' fast path (weights as thresholds on the draws' integers, four resamples summed side by side as
-// vectors, a strided search) against the plain computation it replaced: Poisson(1) counts by comparing uniform()
-// with the cdf, one running sum per resample, std::lower_bound. Equal to the last bit, over uneven masses, a
-// shuffled sample order, more resamples than a multiple of four, and a plane that misses some grains.
+// The resamples' fast path (counts looked up by the draws' top bits, weighted masses drawn once, eight resamples
+// summed side by side as vectors, running sums kept every 16 crossings and the search finished by adding again)
+// against the plain computation it replaced: Poisson(1) counts by comparing uniform() with the cdf, one running
+// sum per resample, std::lower_bound. Equal to the last bit, over uneven masses, a shuffled sample order, more
+// resamples than a multiple of eight, planes that miss some grains or hold fewer crossings than a stretch of
+// kept sums (or a whole number of them), whether the resamples are kept or drawn again at each call.
 TEST(Waist, ResampledD86IsThePlainSumsAndSearchBitForBit) {
-    const std::size_t grains = 700;
+    const std::size_t grains = 3000;
     RandomGenerator rng(3, RandomStream::grain_placement);
-    std::vector<PlaneRadii> planes(3);
+    std::vector<double> mass(grains);
+    for (double& m : mass) m = 1e-12 * (0.5 + rng.uniform());
+    const std::vector<std::size_t> sizes = {grains, grains - 50, 700, 64, 33, 16, 15, 1};
+    std::vector<PlaneRadii> planes(sizes.size());
     for (std::size_t p = 0; p < planes.size(); ++p) {
-        for (std::uint32_t i = 0; i < grains - 50 * p; ++i) {
+        for (std::uint32_t i = 0; i < sizes[p]; ++i) {
             planes[p].r2.push_back(1e-9 * i * (1.0 + 0.1 * static_cast<double>(p)));
             planes[p].sample_index.push_back(static_cast<std::uint32_t>((i * 337 + p) % grains));
-            planes[p].mass_kg.push_back(1e-12 * (0.5 + rng.uniform()));
         }
     }
     const int resamples = 27;
-    const auto fast = resampled_d86(planes, grains, 11, resamples);
+    const auto kept = Resamples(mass, 11, resamples).d86(planes);
+    const auto drawn = Resamples(mass, 11, resamples, 0).d86(planes);
     std::vector<double> cdf;
     for (double term = 0.36787944117144233, sum = 0.0; cdf.size() < 13; term /= static_cast<double>(cdf.size()))
         cdf.push_back(sum += term);
@@ -161,11 +167,18 @@ TEST(Waist, ResampledD86IsThePlainSumsAndSearchBitForBit) {
             std::vector<double> cum;
             double sum = 0.0;
             for (std::size_t i = 0; i < planes[p].r2.size(); ++i)
-                cum.push_back(sum += w[planes[p].sample_index[i]] * planes[p].mass_kg[i]);
+                cum.push_back(sum += w[planes[p].sample_index[i]] * mass[planes[p].sample_index[i]]);
             const double target = d86_fraction * sum * (1.0 - d86_slack);
             const auto i = static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
-            const double plain = 2.0 * std::sqrt(planes[p].r2[std::min(i, cum.size() - 1)]);
-            EXPECT_EQ(fast[static_cast<std::size_t>(b)][p], plain) << "resample " << b << ", plane " << p;
+            const double plain = sum > 0.0 ? 2.0 * std::sqrt(planes[p].r2[std::min(i, cum.size() - 1)])
+                                           : std::numeric_limits<double>::quiet_NaN();
+            const auto at = static_cast<std::size_t>(b);
+            if (std::isnan(plain)) {
+                EXPECT_TRUE(std::isnan(kept[at][p]) && std::isnan(drawn[at][p])) << "resample " << b << ", plane " << p;
+                continue;
+            }
+            EXPECT_EQ(kept[at][p], plain) << "resample " << b << ", plane " << p;
+            EXPECT_EQ(drawn[at][p], plain) << "resample " << b << ", plane " << p << " (drawn again)";
         }
     }
 }

@@ -103,19 +103,24 @@ PlaneRadii plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vect
         my += w * q.y;
     }
     const double cx = m > 0 ? mx / m : 0.0, cy = m > 0 ? my / m : 0.0;
-    std::vector<std::size_t> order(p.size());
-    std::vector<double> r2(p.size());
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        order[k] = k;
-        r2[k] = (p[k].x - cx) * (p[k].x - cx) + (p[k].y - cy) * (p[k].y - cy);
-    }
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return r2[a] < r2[b]; });
+    // Sorted as (r2, crossing) pairs by r2 alone: std::sort makes the same comparisons and the same moves as on
+    // the crossings' indices compared by their r2 (what it sorted before), so equal radii keep the same order,
+    // without looking each r2 up through an index.
+    struct Radius {
+        double r2;
+        std::uint32_t sample_index;
+    };
+    std::vector<Radius> radii(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        radii[k] = {(p[k].x - cx) * (p[k].x - cx) + (p[k].y - cy) * (p[k].y - cy),
+                    sample_index[static_cast<std::size_t>(p[k].grain)]};
+    std::sort(radii.begin(), radii.end(), [](const Radius& a, const Radius& b) { return a.r2 < b.r2; });
     PlaneRadii out;
-    for (std::size_t k : order) {
-        const auto g = static_cast<std::size_t>(p[k].grain);
-        out.r2.push_back(r2[k]);
-        out.sample_index.push_back(sample_index[g]);
-        out.mass_kg.push_back(mass[g]);
+    out.r2.resize(radii.size());
+    out.sample_index.resize(radii.size());
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+        out.r2[k] = radii[k].r2;
+        out.sample_index[k] = radii[k].sample_index;
     }
     return out;
 }
@@ -161,9 +166,12 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
     c.waist = waist_of(c.z_m, c.d86_m);
     // The bootstrap's planes: each one's crossings about its centroid, nearest first.
     std::vector<std::uint32_t> sample_index(static_cast<std::size_t>(paths.grains()), 0);
-    for (std::size_t k = 0; k < all.grains.size(); ++k)
+    std::vector<double> sample_mass(all.grains.size());
+    for (std::size_t k = 0; k < all.grains.size(); ++k) {
         sample_index[static_cast<std::size_t>(all.grains[k].grain)] = static_cast<std::uint32_t>(k);
-    bootstrap_waist_errors(c.waist, c.z_m, all.grains.size(), settings.seed, settings.waist_resamples,
+        sample_mass[k] = all.grains[k].mass_kg;
+    }
+    bootstrap_waist_errors(c.waist, c.z_m, sample_mass, settings.seed, settings.waist_resamples,
                            [&](std::size_t first, std::size_t last, std::vector<PlaneRadii>& out) {
                                if (block >= planes.size()) {  // every plane's points still at hand: no second walk
                                    for (std::size_t k = first; k <= last; ++k)

@@ -40,15 +40,35 @@ constexpr std::array<std::uint64_t, 13> poisson1_thresholds = [] {
     return t;
 }();
 
+// The count of a draw n (its 53-bit integer) by the plain comparisons: how many of the rising thresholds it reaches.
+std::uint8_t poisson1_by_thresholds(std::uint64_t n) {
+    std::uint8_t k = 0;
+    while (k < poisson1_thresholds.size() && n >= poisson1_thresholds[k]) ++k;
+    return k;
+}
+
+// The count by the draw's top 10 bits: a bucket of 2^43 integers that no threshold splits has one count, looked up
+// (all but the few buckets a threshold lies in: 99.4 % of draws); a split bucket (ambiguous) compares.
+constexpr int bucket_shift = 43;
+constexpr std::uint8_t ambiguous = 0xff;
+constexpr std::array<std::uint8_t, (std::size_t{1} << (53 - bucket_shift))> poisson1_buckets = [] {
+    std::array<std::uint8_t, (std::size_t{1} << (53 - bucket_shift))> table{};
+    for (std::uint64_t b = 0; b < table.size(); ++b) {
+        const std::uint64_t first = b << bucket_shift, last = first + (std::uint64_t{1} << bucket_shift) - 1;
+        std::uint8_t at_first = 0, at_last = 0;
+        for (const std::uint64_t t : poisson1_thresholds) {
+            at_first = static_cast<std::uint8_t>(at_first + (first >= t));
+            at_last = static_cast<std::uint8_t>(at_last + (last >= t));
+        }
+        table[b] = at_first == at_last ? at_first : ambiguous;
+    }
+    return table;
+}();
+
 std::uint8_t poisson1(RandomGenerator& rng) {
     const std::uint64_t n = rng.next_u64() >> 11;  // uniform() is n 2^-53
-    // k: how many of the rising thresholds n reaches, the first four counted without branches (98 % of draws
-    // end there; a search's branch was mispredicted about once a draw, most of the resamples' drawing time).
-    std::uint8_t k = static_cast<std::uint8_t>((n >= poisson1_thresholds[0]) + (n >= poisson1_thresholds[1]) +
-                                               (n >= poisson1_thresholds[2]) + (n >= poisson1_thresholds[3]));
-    if (k == 4)
-        while (k < poisson1_thresholds.size() && n >= poisson1_thresholds[k]) ++k;
-    return k;
+    const std::uint8_t k = poisson1_buckets[n >> bucket_shift];
+    return k != ambiguous ? k : poisson1_by_thresholds(n);
 }
 
 double sample_sd(const std::vector<double>& x) {
@@ -101,71 +121,121 @@ Waist waist_of(const std::vector<double>& z_m, const std::vector<double>& d86_m)
     return w;
 }
 
-std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& planes, std::size_t sample_size,
-                                               std::uint64_t seed, int resamples) {
-    std::vector<std::vector<double>> out(static_cast<std::size_t>(resamples), std::vector<double>(planes.size(), nan));
-    // Resamples four at a time: each one's running sum is a chain of dependent additions (its order fixes its
-    // rounding), so summing four side by side, each in its own order, keeps every result and the adder busy.
-    constexpr std::size_t lanes = 4;
-    // Two lanes to a vector (GCC and Clang's vector extension; SSE2 on x86-64): IEEE additions and products lane
-    // by lane, the same roundings as scalar code.
-    using Pair = double __attribute__((vector_size(16)));
-    // [grain][lane]; a lane past the last resample: 0. Doubles (32 bytes a grain), converted once per draw: bytes
-    // converted in the sums took 14 of their 28 instructions a crossing (callgrind), and floats 10.
-    std::vector<double> weight(lanes * sample_size);
-    std::vector<double> cum;  // [crossing][lane]: one lane's sums a stride apart
-    for (int b0 = 0; b0 < resamples; b0 += static_cast<int>(lanes)) {
-        const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples - b0));
-        for (std::size_t l = 0; l < lanes; ++l) {
-            if (l >= used) {
-                for (std::size_t g = 0; g < sample_size; ++g) weight[g * lanes + l] = 0;
-                continue;
-            }
-            // One stream per resample: grain g's weight is its g-th draw, the same for every plane.
-            RandomGenerator rng(seed, RandomStream::bootstrap, static_cast<std::uint64_t>(b0) + l);
-            for (std::size_t g = 0; g < sample_size; ++g) weight[g * lanes + l] = poisson1(rng);
+Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples, std::size_t keep_bytes)
+    : mass_(std::move(sample_mass_kg)), seed_(seed), resamples_(std::max(resamples, 0)) {
+    const std::size_t blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
+    if (blocks * mass_.size() * sizeof(Lanes) > keep_bytes) return;
+    kept_.resize(blocks * mass_.size());
+    for (std::size_t b = 0; b < blocks; ++b) draw_block(b, kept_.data() + b * mass_.size());
+}
+
+// Resamples [8 block, 8 block + 8): each grain's count times its mass (the product the sums add), 0 in the lanes
+// past the last resample.
+void Resamples::draw_block(std::size_t block, Lanes* out) const {
+    const std::size_t grains = mass_.size();
+    for (std::size_t l = 0; l < lanes; ++l) {
+        const std::size_t b = block * lanes + l;
+        if (b >= static_cast<std::size_t>(resamples_)) {
+            for (std::size_t g = 0; g < grains; ++g) out[g].pair[l / 2][l % 2] = 0.0;
+            continue;
         }
+        // One stream per resample: grain g's weight is its g-th draw, the same for every plane.
+        RandomGenerator rng(seed_, RandomStream::bootstrap, b);
+        for (std::size_t g = 0; g < grains; ++g)
+            out[g].pair[l / 2][l % 2] = static_cast<double>(poisson1(rng)) * mass_[g];
+    }
+}
+
+namespace {
+
+using Pair = Resamples::Pair;
+// The running sums are kept every `stride` crossings only (a store per crossing was a third of the sums' cost);
+// the search finds the stretch between two kept sums, then adds its crossings one by one again from the first:
+// the same additions in the same order, so the same sums.
+constexpr std::size_t stride = 16;
+using Sums = Resamples::Lanes;
+
+// Resample `l`'s d86 at `plane`: the first crossing whose running sum reaches 86.5 % of the total (as
+// std::lower_bound over every running sum), from the sums kept at every stride-th crossing.
+double d86_of_lane(const PlaneRadii& plane, const Resamples::Lanes* weights, const std::vector<Sums>& kept,
+                   double total, std::size_t l) {
+    const std::size_t n = plane.r2.size();
+    const double target = d86_fraction * total * (1.0 - d86_slack);
+    // The first kept sum (that after crossing (k + 1) stride - 1) not below the target, or none: the crossing
+    // lies in the last, partial stretch.
+    std::size_t lo = 0, hi = kept.size();
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (kept[mid].lane(l) < target)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    double sum = lo > 0 ? kept[lo - 1].lane(l) : 0.0;
+    std::size_t i = lo * stride;
+    for (; i < n; ++i) {
+        sum += weights[plane.sample_index[i]].lane(l);
+        if (!(sum < target)) break;
+    }
+    return 2.0 * std::sqrt(plane.r2[std::min(i, n - 1)]);
+}
+
+// One plane's d86 for the eight resamples of `weights` (lanes past `used` left out).
+void d86_of_block(const PlaneRadii& plane, const Resamples::Lanes* weights, std::size_t used, std::vector<Sums>& kept,
+                  double* d86) {
+    const std::size_t n = plane.r2.size();
+    const std::uint32_t* index = plane.sample_index.data();
+    kept.resize(n / stride);
+    Pair s0 = {}, s1 = {}, s2 = {}, s3 = {};  // four named sums stay in registers (an array went through memory)
+    std::size_t i = 0;
+    auto add = [&](std::size_t i) {
+        const Resamples::Lanes& w = weights[index[i]];
+        s0 += w.pair[0];
+        s1 += w.pair[1];
+        s2 += w.pair[2];
+        s3 += w.pair[3];
+    };
+    for (Sums& k : kept) {
+        for (const std::size_t end = i + stride; i < end; ++i) add(i);
+        k.pair[0] = s0;
+        k.pair[1] = s1;
+        k.pair[2] = s2;
+        k.pair[3] = s3;
+    }
+    for (; i < n; ++i) add(i);
+    const Sums total = {{s0, s1, s2, s3}};
+    for (std::size_t l = 0; l < used; ++l)
+        d86[l] = total.lane(l) > 0.0 ? d86_of_lane(plane, weights, kept, total.lane(l), l) : nan;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> Resamples::d86(const std::vector<PlaneRadii>& planes) const {
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(resamples_), std::vector<double>(planes.size(), nan));
+    const std::size_t grains = mass_.size(), blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
+    std::vector<Lanes> drawn(kept_.empty() ? grains : 0);
+    std::vector<Sums> kept;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const Lanes* weights = kept_.data() + b * grains;
+        if (kept_.empty()) {
+            draw_block(b, drawn.data());
+            weights = drawn.data();
+        }
+        const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples_) - b * lanes);
         for (std::size_t p = 0; p < planes.size(); ++p) {
-            const PlaneRadii& plane = planes[p];
-            // The weighted masses' running sums in the radii's order, in one pass: the last is the total (the
-            // same additions in the same order as summing it apart), and the first sum that reaches the target
-            // is found in them (non-decreasing: the terms are >= 0) instead of summing a second time. The lanes
-            // of one crossing lie side by side, so the compiler adds them as vectors (each lane's additions in
-            // its own order still: the same sums).
-            const std::size_t n = plane.r2.size();
-            if (n == 0) continue;
-            cum.resize(lanes * n);
-            Pair sum01 = {0.0, 0.0}, sum23 = {0.0, 0.0};
-            for (std::size_t i = 0; i < n; ++i) {
-                const double* w = &weight[static_cast<std::size_t>(plane.sample_index[i]) * lanes];
-                const double m = plane.mass_kg[i];
-                Pair w01, w23;
-                std::memcpy(&w01, w, sizeof w01);
-                std::memcpy(&w23, w + 2, sizeof w23);
-                sum01 += w01 * m;
-                sum23 += w23 * m;
-                std::memcpy(&cum[i * lanes], &sum01, sizeof sum01);
-                std::memcpy(&cum[i * lanes + 2], &sum23, sizeof sum23);
-            }
-            const double sum[lanes] = {sum01[0], sum01[1], sum23[0], sum23[1]};
-            for (std::size_t l = 0; l < used; ++l) {
-                const double total = sum[l];
-                if (!(total > 0.0)) continue;
-                const double target = d86_fraction * total * (1.0 - d86_slack);
-                // std::lower_bound over lane l: the first crossing whose running sum is not below the target.
-                std::size_t lo = 0, hi = n;
-                while (lo < hi) {
-                    const std::size_t mid = lo + (hi - lo) / 2;
-                    if (cum[mid * lanes + l] < target)
-                        lo = mid + 1;
-                    else
-                        hi = mid;
-                }
-                out[static_cast<std::size_t>(b0) + l][p] = 2.0 * std::sqrt(plane.r2[std::min(lo, n - 1)]);
-            }
+            if (planes[p].r2.empty()) continue;
+            double d86[lanes];
+            d86_of_block(planes[p], weights, used, kept, d86);
+            for (std::size_t l = 0; l < used; ++l) out[b * lanes + l][p] = d86[l];
         }
     }
     return out;
+}
+
+std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& planes,
+                                               const std::vector<double>& sample_mass_kg, std::uint64_t seed,
+                                               int resamples) {
+    return Resamples(sample_mass_kg, seed, resamples).d86(planes);
 }
 
 bool waist_errors_from(const std::vector<std::vector<double>>& d86, const std::vector<double>& z_m, std::size_t first,

@@ -45,24 +45,58 @@ Waist waist_of(const std::vector<double>& z_m, const std::vector<double>& d86_m)
 
 // One plane's crossings as the bootstrap needs them: each crossing's squared
 // distance from the plane's centroid, ascending, with its grain's place in
-// the sample and its mass.
+// the sample.
 struct PlaneRadii {
     std::vector<double> r2;
     std::vector<std::uint32_t> sample_index;
-    std::vector<double> mass_kg;
+};
+
+// The bootstrap's resamples of one sample: every grain's Poisson(1) count in
+// each resample (resample b's counts are the draws of its own random stream,
+// grain after grain), as the grain's weighted mass (count x mass). Drawn once
+// and kept when they fit `keep_bytes` (a wider window asks more planes of the
+// same resamples: the draws were half of the bootstrap's cost), else drawn
+// again at each call; the same numbers either way.
+class Resamples {
+public:
+    static constexpr std::size_t default_keep_bytes = std::size_t{32} << 20;
+    Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples,
+              std::size_t keep_bytes = default_keep_bytes);
+    int count() const { return resamples_; }
+    // The d86 of every plane for every resample, [resample][plane].
+    std::vector<std::vector<double>> d86(const std::vector<PlaneRadii>& planes) const;
+    // Eight resamples' weighted masses of one grain side by side (one cache
+    // line), two to a vector (GCC and Clang's vector extension; SSE2 on
+    // x86-64: IEEE additions lane by lane, the same roundings as scalar
+    // code): a crossing's eight running sums are four vector additions.
+    static constexpr std::size_t lanes = 8;
+    using Pair = double __attribute__((vector_size(16)));
+    struct alignas(64) Lanes {
+        Pair pair[lanes / 2];
+        double lane(std::size_t l) const { return pair[l / 2][l % 2]; }
+    };
+
+private:
+    void draw_block(std::size_t block, Lanes* out) const;
+    std::vector<double> mass_;
+    std::uint64_t seed_;
+    int resamples_;
+    std::vector<Lanes> kept_;  // [block * grains + grain], when kept
 };
 
 // Fills the bootstrap's errors into `waist` (a waist inside the domain).
 // `radii(first, last, out)` appends planes [first, last] of the caustic to
-// `out` as PlaneRadii; `sample_size` is the number of grains resampled.
+// `out` as PlaneRadii; `sample_mass_kg` the masses of the grains resampled, in
+// the order PlaneRadii::sample_index counts them.
 template <class Radii>
-void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, std::size_t sample_size, std::uint64_t seed,
-                            int resamples, Radii&& radii);
+void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const std::vector<double>& sample_mass_kg,
+                            std::uint64_t seed, int resamples, Radii&& radii);
 
 // The d86 of every plane of `planes` for every resample, [resample][plane]
 // (the work of bootstrap_waist_errors, separated for its test).
-std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& planes, std::size_t sample_size,
-                                               std::uint64_t seed, int resamples);
+std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& planes,
+                                               const std::vector<double>& sample_mass_kg, std::uint64_t seed,
+                                               int resamples);
 // The resamples' waists from their d86 at planes z_m[first..]: the errors,
 // or false when some resample's smallest d86 lies at an edge of the planes
 // that is not the domain's (the window must widen).
@@ -70,9 +104,10 @@ bool waist_errors_from(const std::vector<std::vector<double>>& d86, const std::v
                        bool first_is_domain_edge, bool last_is_domain_edge, Waist& waist);
 
 template <class Radii>
-void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, std::size_t sample_size, std::uint64_t seed,
-                            int resamples, Radii&& radii) {
+void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const std::vector<double>& sample_mass_kg,
+                            std::uint64_t seed, int resamples, Radii&& radii) {
     if (waist.outside_domain || !(waist.z_m == waist.z_m) || z_m.size() < 3 || resamples < 2) return;
+    const Resamples weights(sample_mass_kg, seed, resamples);
     // d86[resample][plane - lo] of the planes [lo, hi] resampled so far. A plane's d86 depends on that plane and
     // the resample's weights alone, so a wider window resamples only the planes it adds, in one pass over the
     // resamples (the same numbers as resampling the whole window again).
@@ -90,7 +125,7 @@ void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, std::s
             if (last > hi) radii(hi + 1, last, planes);
         }
         const std::size_t in_front = any ? lo - first : 0;
-        const auto added = resampled_d86(planes, sample_size, seed, resamples);
+        const auto added = weights.d86(planes);
         for (std::size_t b = 0; b < d86.size(); ++b) {
             d86[b].insert(d86[b].begin(), added[b].begin(), added[b].begin() + static_cast<std::ptrdiff_t>(in_front));
             d86[b].insert(d86[b].end(), added[b].begin() + static_cast<std::ptrdiff_t>(in_front), added[b].end());
