@@ -511,6 +511,10 @@ void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vect
             next_crossings_under_drag(p, planes, next, record);
             continue;
         }
+        if (falls_throughout(p)) {
+            next_crossings_falling(p, planes, next, record);
+            continue;
+        }
         // A parabola (free_crossing without drag, less the velocity no plane point needs).
         for (; next < planes.size(); ++next) {
             const double s = planes[next];
@@ -522,6 +526,35 @@ void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vect
         }
     }
     drifts_until(never);
+}
+
+// Without drag, a piece moving down (vz >= 0) under gravity along +z, whose
+// planes finish() bounded (z_end): time_to_plane_down's branch for it, its
+// tests and its sums term by term (so the same roots and points to the bit),
+// with the piece's constants in registers (the law's general root, read
+// through memory for every plane, was most of the caustic's walk). The test
+// ManyPlanesAtOnceEqualOnePlaneAtATime holds it to the plane-by-plane search.
+bool TrajectoryRecorder::falls_throughout(const Piece& p) const {
+    return !drag_ && !std::isnan(p.z_end) && p.v0.z >= 0.0 && law_.gravity().z > 0.0;
+}
+
+template <typename Record>
+void TrajectoryRecorder::next_crossings_falling(const Piece& p, const std::vector<double>& planes, std::size_t& next,
+                                                Record&& record) const {
+    const Vec3 x0 = p.x0, v0 = p.v0, g = law_.gravity();
+    const double t0 = p.t0, t1 = p.t1, z_end = p.z_end;
+    const double vz = v0.z, vz2 = vz * vz, two_g = 2.0 * g.z;  // disc = vz vz + (2 g) h, as the law sums it
+    for (; next < planes.size(); ++next) {
+        const double s = planes[next];
+        if (!(s > x0.z && s <= z_end)) break;  // may_cross
+        const double h = s - x0.z;
+        const double disc = vz2 + two_g * h;
+        if (disc < 0.0) break;
+        const double tau = 2.0 * h / (vz + std::sqrt(disc));
+        if (!(tau > 0.0 && tau < never && t0 + tau <= t1)) break;
+        const double half_tau2 = 0.5 * tau * tau;
+        record(next, x0.x + v0.x * tau + g.x * half_tau2, x0.y + v0.y * tau + g.y * half_tau2);
+    }
 }
 
 // Under drag: the free flight's pieces walked once for all its planes (a
