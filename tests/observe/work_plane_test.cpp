@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -395,4 +396,120 @@ TEST(WorkPlane, TheMeasureTableIsInTheEnumsOrderAndNamesItsUnits) {
     for (std::size_t k = 0; k < measure_count; ++k)
         EXPECT_EQ(value_of(v, plane_measures[k].id), static_cast<double>(k + 1)) << "a member used twice";
     EXPECT_DOUBLE_EQ(in_unit(v, Measure::d86), value_of(v, Measure::d86) / 1e-3);
+}
+
+namespace {
+
+// The Gaussian fit as it was written before the bins' shared edges shared their exponentials: every bin's
+// shape from two calls to exp of its own edges (the plain path the fit's fast one must equal).
+GaussianFit plain_gaussian_fit(const std::vector<RadialBin>& bins, double fit_radius_m, double w_guess_m,
+                               std::vector<GaussianFit>& sensitivity) {
+    std::vector<std::size_t> used;
+    for (std::size_t k = 0; k < bins.size(); ++k)
+        if (bins[k].r_outer_m <= fit_radius_m * (1 + 1e-12)) used.push_back(k);
+    sensitivity.assign(bins.size(), GaussianFit{0.0, 0.0});
+    auto shape = [&](std::size_t k, double w, double* dg_dw) {
+        const RadialBin& b = bins[k];
+        const double a2 = b.r_inner_m * b.r_inner_m, b2 = b.r_outer_m * b.r_outer_m, w2 = w * w;
+        const double ea = std::exp(-2.0 * a2 / w2), eb = std::exp(-2.0 * b2 / w2);
+        if (dg_dw) *dg_dw = (2.0 * w * (ea - eb) + (4.0 / w) * (ea * a2 - eb * b2)) / (2.0 * (b2 - a2));
+        return w2 * (ea - eb) / (2.0 * (b2 - a2));
+    };
+    auto residual = [&](double w, double& q0) {
+        double gf = 0, gg = 0;
+        std::vector<double> g(used.size());
+        for (std::size_t u = 0; u < used.size(); ++u) {
+            g[u] = shape(used[u], w, nullptr);
+            gf += g[u] * bins[used[u]].flux_kg_m2_s;
+            gg += g[u] * g[u];
+        }
+        q0 = gg > 0 ? gf / gg : 0.0;
+        double r2 = 0;
+        for (std::size_t u = 0; u < used.size(); ++u) {
+            const double e = q0 * g[u] - bins[used[u]].flux_kg_m2_s;
+            r2 += e * e;
+        }
+        return r2;
+    };
+    double w = w_guess_m, q0 = 0.0;
+    double best = residual(w, q0);
+    for (int iteration = 0; iteration < 100; ++iteration) {
+        double jqq = 0, jqw = 0, jww = 0, rq = 0, rw = 0;
+        for (const std::size_t k : used) {
+            double dg = 0;
+            const double g = shape(k, w, &dg);
+            const double e = q0 * g - bins[k].flux_kg_m2_s;
+            const double dw = q0 * dg;
+            jqq += g * g;
+            jqw += g * dw;
+            jww += dw * dw;
+            rq += g * e;
+            rw += dw * e;
+        }
+        const double det = jqq * jww - jqw * jqw;
+        if (!(det > 0)) break;
+        double step = -(jqq * rw - jqw * rq) / det;
+        bool moved = false, converged = false;
+        for (int halving = 0; halving < 30 && !moved; ++halving, step *= 0.5) {
+            if (!(w + step > 0)) continue;
+            double q_new = 0;
+            const double r = residual(w + step, q_new);
+            if (r < best || step == 0.0) {
+                moved = true;
+                converged = std::abs(step) <= 1e-10 * w;
+                w += step;
+                q0 = q_new;
+                best = r;
+            }
+        }
+        if (!moved || converged) break;
+    }
+    double jqq = 0, jqw = 0, jww = 0;
+    std::vector<std::pair<double, double>> j(used.size());
+    for (std::size_t u = 0; u < used.size(); ++u) {
+        double dg = 0;
+        const double g = shape(used[u], w, &dg);
+        j[u] = {g, q0 * dg};
+        jqq += g * g;
+        jqw += g * q0 * dg;
+        jww += q0 * dg * q0 * dg;
+    }
+    const double det = jqq * jww - jqw * jqw;
+    for (std::size_t u = 0; u < used.size() && det > 0; ++u)
+        sensitivity[used[u]] = {(jww * j[u].first - jqw * j[u].second) / det,
+                                (jqq * j[u].second - jqw * j[u].first) / det};
+    double mean = 0;
+    for (const std::size_t k : used) mean += bins[k].flux_kg_m2_s;
+    mean /= static_cast<double>(used.size());
+    double total = 0;
+    for (const std::size_t k : used) total += (bins[k].flux_kg_m2_s - mean) * (bins[k].flux_kg_m2_s - mean);
+    return {q0, w, total > 0 ? 1.0 - best / total : std::numeric_limits<double>::quiet_NaN()};
+}
+
+}  // namespace
+
+// The fit shares the exponential of an edge between the two bins it bounds: the same fit, sensitivities and R^2
+// to the last bit as the plain fit, on a noisy measured profile and on bins with a gap between them (where no
+// edge is shared).
+TEST(WorkPlane, TheGaussianFitsSharedEdgesChangeNoBit) {
+    const Synthetic s = gaussian_sample(3000, 17);
+    const WorkPlaneMeasures m = measure_work_plane(s.crossings, s.sample, settings());
+    std::vector<RadialBin> gapped = m.profile;
+    for (std::size_t k = 0; k < gapped.size(); k += 3)
+        gapped[k].r_inner_m += 0.25 * (gapped[k].r_outer_m - gapped[k].r_inner_m);
+    for (const std::vector<RadialBin>* bins : std::vector<const std::vector<RadialBin>*>{&m.profile, &gapped}) {
+        ASSERT_GT(bins->size(), 10u);
+        const double radius = m.value.d4sigma_m, guess = 0.5 * m.value.d4sigma_m;
+        std::vector<GaussianFit> fast_sensitivity, plain_sensitivity;
+        const GaussianFit fast = fit_gaussian_profile(*bins, radius, guess, &fast_sensitivity);
+        const GaussianFit plain = plain_gaussian_fit(*bins, radius, guess, plain_sensitivity);
+        EXPECT_EQ(fast.q0, plain.q0);
+        EXPECT_EQ(fast.w_m, plain.w_m);
+        EXPECT_EQ(fast.r2, plain.r2);
+        ASSERT_EQ(fast_sensitivity.size(), plain_sensitivity.size());
+        for (std::size_t k = 0; k < fast_sensitivity.size(); ++k) {
+            EXPECT_EQ(fast_sensitivity[k].q0, plain_sensitivity[k].q0) << k;
+            EXPECT_EQ(fast_sensitivity[k].w_m, plain_sensitivity[k].w_m) << k;
+        }
+    }
 }

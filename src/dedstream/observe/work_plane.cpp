@@ -86,18 +86,28 @@ GaussianFit fit_gaussian_profile(const std::vector<RadialBin>& bins, double fit_
     // For a given w the best q0 is linear, q0 = sum(g f) / sum(g g); Gauss-Newton
     // steps in w (from the joint normal equations) are taken while they lower
     // the residual.
-    auto shape = [&](std::size_t k, double w, double* dg_dw) {
-        const RadialBin& b = bins[k];
-        const double a2 = b.r_inner_m * b.r_inner_m, b2 = b.r_outer_m * b.r_outer_m, w2 = w * w;
-        const double ea = std::exp(-2.0 * a2 / w2), eb = std::exp(-2.0 * b2 / w2);
-        if (dg_dw) *dg_dw = (2.0 * w * (ea - eb) + (4.0 / w) * (ea * a2 - eb * b2)) / (2.0 * (b2 - a2));
-        return w2 * (ea - eb) / (2.0 * (b2 - a2));
+    // The shapes g(w) (and dg/dw) of the bins used, in order. A bin whose inner edge is the one before's outer
+    // edge (every profile's bins) takes that edge's exponential from it: the same argument, so the same value,
+    // with half the calls to exp (most of the fit's cost).
+    std::vector<double> g(used.size()), dg(used.size());
+    auto shapes = [&](double w, bool with_derivative) {
+        const double w2 = w * w;
+        double shared_edge = nan, shared_exp = 0.0;
+        for (std::size_t u = 0; u < used.size(); ++u) {
+            const RadialBin& b = bins[used[u]];
+            const double a2 = b.r_inner_m * b.r_inner_m, b2 = b.r_outer_m * b.r_outer_m;
+            const double ea = b.r_inner_m == shared_edge ? shared_exp : std::exp(-2.0 * a2 / w2);
+            const double eb = std::exp(-2.0 * b2 / w2);
+            shared_edge = b.r_outer_m;
+            shared_exp = eb;
+            if (with_derivative) dg[u] = (2.0 * w * (ea - eb) + (4.0 / w) * (ea * a2 - eb * b2)) / (2.0 * (b2 - a2));
+            g[u] = w2 * (ea - eb) / (2.0 * (b2 - a2));
+        }
     };
     auto residual = [&](double w, double& q0) {
         double gf = 0, gg = 0;
-        std::vector<double> g(used.size());
+        shapes(w, false);
         for (std::size_t u = 0; u < used.size(); ++u) {
-            g[u] = shape(used[u], w, nullptr);
             gf += g[u] * bins[used[u]].flux_kg_m2_s;
             gg += g[u] * g[u];
         }
@@ -113,15 +123,14 @@ GaussianFit fit_gaussian_profile(const std::vector<RadialBin>& bins, double fit_
     double best = residual(w, q0);
     for (int iteration = 0; iteration < 100; ++iteration) {
         double jqq = 0, jqw = 0, jww = 0, rq = 0, rw = 0;
-        for (const std::size_t k : used) {
-            double dg = 0;
-            const double g = shape(k, w, &dg);
-            const double e = q0 * g - bins[k].flux_kg_m2_s;
-            const double dw = q0 * dg;
-            jqq += g * g;
-            jqw += g * dw;
+        shapes(w, true);
+        for (std::size_t u = 0; u < used.size(); ++u) {
+            const double e = q0 * g[u] - bins[used[u]].flux_kg_m2_s;
+            const double dw = q0 * dg[u];
+            jqq += g[u] * g[u];
+            jqw += g[u] * dw;
             jww += dw * dw;
-            rq += g * e;
+            rq += g[u] * e;
             rw += dw * e;
         }
         const double det = jqq * jww - jqw * jqw;
@@ -146,13 +155,12 @@ GaussianFit fit_gaussian_profile(const std::vector<RadialBin>& bins, double fit_
         // d theta / d f = (J^T J)^-1 J^T at the solution, J = [g, q0 dg/dw].
         double jqq = 0, jqw = 0, jww = 0;
         std::vector<std::pair<double, double>> j(used.size());
+        shapes(w, true);
         for (std::size_t u = 0; u < used.size(); ++u) {
-            double dg = 0;
-            const double g = shape(used[u], w, &dg);
-            j[u] = {g, q0 * dg};
-            jqq += g * g;
-            jqw += g * q0 * dg;
-            jww += q0 * dg * q0 * dg;
+            j[u] = {g[u], q0 * dg[u]};
+            jqq += g[u] * g[u];
+            jqw += g[u] * q0 * dg[u];
+            jww += q0 * dg[u] * q0 * dg[u];
         }
         const double det = jqq * jww - jqw * jqw;
         for (std::size_t u = 0; u < used.size() && det > 0; ++u)
