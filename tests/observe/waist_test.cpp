@@ -129,11 +129,11 @@ TEST(Waist, TheResamplesAreTheSameWhateverIsAskedOfThem) {
     EXPECT_NE(a[0][0], a[1][0]) << "resamples differ";
 }
 
-// The resamples' fast path (counts looked up by the draws' top bits, weighted masses drawn once, eight resamples
+// The resamples' fast path (counts looked up by the draws' top bits, weighted masses drawn once, sixteen resamples
 // summed side by side as vectors, running sums kept every 16 crossings and the search finished by adding again)
 // against the plain computation it replaced: Poisson(1) counts by comparing uniform() with the cdf, one running
 // sum per resample, std::lower_bound. Equal to the last bit, over uneven masses, a shuffled sample order, more
-// resamples than a multiple of eight, planes that miss some grains or hold fewer crossings than a stretch of
+// resamples than a multiple of sixteen, planes that miss some grains or hold fewer crossings than a stretch of
 // kept sums (or a whole number of them), whether the resamples are kept or drawn again at each call.
 TEST(Waist, ResampledD86IsThePlainSumsAndSearchBitForBit) {
     const std::size_t grains = 3000;

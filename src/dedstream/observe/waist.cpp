@@ -129,7 +129,7 @@ Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int
     for (std::size_t b = 0; b < blocks; ++b) draw_block(b, kept_.data() + b * mass_.size());
 }
 
-// Resamples [8 block, 8 block + 8): each grain's count times its mass (the product the sums add), 0 in the lanes
+// Resamples [lanes block, lanes (block + 1)): each grain's count times its mass (the product the sums add), 0 in the lanes
 // past the last resample.
 void Resamples::draw_block(std::size_t block, Lanes* out) const {
     const std::size_t grains = mass_.size();
@@ -149,6 +149,7 @@ void Resamples::draw_block(std::size_t block, Lanes* out) const {
 namespace {
 
 using Pair = Resamples::Pair;
+constexpr std::size_t pairs = Resamples::lanes / 2;
 // The running sums are kept every `stride` crossings only (a store per crossing was a third of the sums' cost);
 // the search finds the stretch between two kept sums, then adds its crossings one by one again from the first:
 // the same additions in the same order, so the same sums.
@@ -180,32 +181,27 @@ double d86_of_lane(const PlaneRadii& plane, const Resamples::Lanes* weights, con
     return 2.0 * std::sqrt(plane.r2[std::min(i, n - 1)]);
 }
 
-// One plane's d86 for the eight resamples of `weights` (lanes past `used` left out).
+// One plane's d86 for the resamples of `weights` (lanes past `used` left out).
 void d86_of_block(const PlaneRadii& plane, const Resamples::Lanes* weights, std::size_t used, std::vector<Sums>& kept,
                   double* d86) {
     const std::size_t n = plane.r2.size();
     const std::uint32_t* index = plane.sample_index.data();
     kept.resize(n / stride);
-    Pair s0 = {}, s1 = {}, s2 = {}, s3 = {};  // four named sums stay in registers (an array went through memory)
+    Sums sum = {};
     std::size_t i = 0;
     auto add = [&](std::size_t i) {
         const Resamples::Lanes& w = weights[index[i]];
-        s0 += w.pair[0];
-        s1 += w.pair[1];
-        s2 += w.pair[2];
-        s3 += w.pair[3];
+#pragma GCC unroll 8
+        for (std::size_t p = 0; p < pairs; ++p) sum.pair[p] += w.pair[p];
     };
     for (Sums& k : kept) {
+#pragma GCC unroll 2
         for (const std::size_t end = i + stride; i < end; ++i) add(i);
-        k.pair[0] = s0;
-        k.pair[1] = s1;
-        k.pair[2] = s2;
-        k.pair[3] = s3;
+        k = sum;
     }
     for (; i < n; ++i) add(i);
-    const Sums total = {{s0, s1, s2, s3}};
     for (std::size_t l = 0; l < used; ++l)
-        d86[l] = total.lane(l) > 0.0 ? d86_of_lane(plane, weights, kept, total.lane(l), l) : nan;
+        d86[l] = sum.lane(l) > 0.0 ? d86_of_lane(plane, weights, kept, sum.lane(l), l) : nan;
 }
 
 }  // namespace

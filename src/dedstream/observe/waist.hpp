@@ -65,13 +65,15 @@ public:
     int count() const { return resamples_; }
     // The d86 of every plane for every resample, [resample][plane].
     std::vector<std::vector<double>> d86(const std::vector<PlaneRadii>& planes) const;
-    // Eight resamples' weighted masses of one grain side by side (one cache
-    // line), two to a vector (GCC and Clang's vector extension; SSE2 on
+    // Sixteen resamples' weighted masses of one grain side by side (two cache
+    // lines), two to a vector (GCC and Clang's vector extension; SSE2 on
     // x86-64: IEEE additions lane by lane, the same roundings as scalar
-    // code): a crossing's eight running sums are four vector additions.
-    static constexpr std::size_t lanes = 8;
+    // code): a crossing's sixteen running sums are eight vector additions
+    // (eight resamples at a time took 1.4 instructions a resample and
+    // crossing, sixteen 0.7: the index and the loop shared by more lanes).
+    static constexpr std::size_t lanes = 16;
     using Pair = double __attribute__((vector_size(16)));
-    struct alignas(64) Lanes {
+    struct alignas(128) Lanes {
         Pair pair[lanes / 2];
         double lane(std::size_t l) const { return pair[l / 2][l % 2]; }
     };
