@@ -478,13 +478,14 @@ bool TrajectoryRecorder::first_point(std::size_t gr, double s, const DriftCrossi
 // until one is not crossed there (then no deeper one is either).
 void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vector<double>& planes,
                                                  const std::vector<std::size_t>& watched, std::size_t& drift_at,
-                                                 std::vector<PlanePoints>& out, std::vector<std::size_t>& count) const {
+                                                 PlanePoint** next_free) const {
     const auto grain = static_cast<std::int64_t>(gr);
     const std::size_t drift_begin = drift_at;
     while (drift_at < drift_by_grain_.size() && drift_crossings_[drift_by_grain_[drift_at]].grain == grain) ++drift_at;
     if (begin_[gr] == begin_[gr + 1]) return;  // never flew
     // Into room reserved for every grain (push_back was a third of the cost).
-    auto record = [&](std::size_t k, double x, double y) { out[k][count[k]++] = {x, y, grain}; };
+    // (Through each plane's next free slot: an index into the plane's vector took twice the instructions.)
+    auto record = [&](std::size_t k, double x, double y) { *next_free[k]++ = {x, y, grain}; };
     // Planes at or above the start: rare (a plane through an outlet disc); one at a time.
     const double z_start = pieces_[begin_[gr]].x0.z;
     std::size_t next = 0;
@@ -614,11 +615,13 @@ void TrajectoryRecorder::first_crossing_points(const std::vector<double>& planes
         watched[k] = *index;
     }
     for (auto& o : out) o.resize(last_.size());  // PlanePoint's constructor leaves them unset
-    std::vector<std::size_t> count(planes.size(), 0);
+    std::vector<PlanePoint*> next_free(planes.size());
+    for (std::size_t k = 0; k < planes.size(); ++k) next_free[k] = out[k].data();
     std::size_t drift_at = 0;
     for (std::size_t gr = 0; gr + 1 < begin_.size(); ++gr)
-        first_points_along_path(gr, planes, watched, drift_at, out, count);
-    for (std::size_t k = 0; k < planes.size(); ++k) out[k].resize(count[k]);
+        first_points_along_path(gr, planes, watched, drift_at, next_free.data());
+    for (std::size_t k = 0; k < planes.size(); ++k)
+        out[k].resize(static_cast<std::size_t>(next_free[k] - out[k].data()));
 }
 
 std::optional<Crossing> TrajectoryRecorder::first_crossing(std::int64_t grain, double s) const {

@@ -136,7 +136,7 @@ private:
     bool first_point(std::size_t grain, double s, const DriftCrossing* drift, double& px, double& py) const;
     void first_points_along_path(std::size_t grain, const std::vector<double>& planes,
                                  const std::vector<std::size_t>& watched, std::size_t& drift_at,
-                                 std::vector<PlanePoints>& out, std::vector<std::size_t>& count) const;
+                                 PlanePoint** next_free) const;
     bool falls_throughout(const Piece& p) const;
     template <typename Record>
     void next_crossings_falling(const Piece& p, const std::vector<double>& planes, std::size_t& next,
