@@ -48,26 +48,27 @@ std::uint8_t poisson1_by_thresholds(std::uint64_t n) {
 }
 
 // The count by the draw's top 10 bits: a bucket of 2^43 integers that no threshold splits has one count, looked up
-// (all but the few buckets a threshold lies in: 99.4 % of draws); a split bucket (ambiguous) compares.
+// as a double (all but the few buckets a threshold lies in: 99.4 % of draws; no conversion per draw); a split
+// bucket (ambiguous, -1) compares.
 constexpr int bucket_shift = 43;
-constexpr std::uint8_t ambiguous = 0xff;
-constexpr std::array<std::uint8_t, (std::size_t{1} << (53 - bucket_shift))> poisson1_buckets = [] {
-    std::array<std::uint8_t, (std::size_t{1} << (53 - bucket_shift))> table{};
+constexpr double ambiguous = -1.0;
+constexpr std::array<double, (std::size_t{1} << (53 - bucket_shift))> poisson1_buckets = [] {
+    std::array<double, (std::size_t{1} << (53 - bucket_shift))> table{};
     for (std::uint64_t b = 0; b < table.size(); ++b) {
         const std::uint64_t first = b << bucket_shift, last = first + (std::uint64_t{1} << bucket_shift) - 1;
-        std::uint8_t at_first = 0, at_last = 0;
+        int at_first = 0, at_last = 0;
         for (const std::uint64_t t : poisson1_thresholds) {
-            at_first = static_cast<std::uint8_t>(at_first + (first >= t));
-            at_last = static_cast<std::uint8_t>(at_last + (last >= t));
+            at_first += first >= t;
+            at_last += last >= t;
         }
         table[b] = at_first == at_last ? at_first : ambiguous;
     }
     return table;
 }();
 
-std::uint8_t poisson1(RandomGenerator& rng) {
+double poisson1(RandomGenerator& rng) {
     const std::uint64_t n = rng.next_u64() >> 11;  // uniform() is n 2^-53
-    const std::uint8_t k = poisson1_buckets[n >> bucket_shift];
+    const double k = poisson1_buckets[n >> bucket_shift];
     return k != ambiguous ? k : poisson1_by_thresholds(n);
 }
 
@@ -141,8 +142,7 @@ void Resamples::draw_block(std::size_t block, Lanes* out) const {
         }
         // One stream per resample: grain g's weight is its g-th draw, the same for every plane.
         RandomGenerator rng(seed_, RandomStream::bootstrap, b);
-        for (std::size_t g = 0; g < grains; ++g)
-            out[g].pair[l / 2][l % 2] = static_cast<double>(poisson1(rng)) * mass_[g];
+        for (std::size_t g = 0; g < grains; ++g) out[g].pair[l / 2][l % 2] = poisson1(rng) * mass_[g];
     }
 }
 
