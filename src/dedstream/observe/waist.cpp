@@ -130,19 +130,26 @@ Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int
     for (std::size_t b = 0; b < blocks; ++b) draw_block(b, kept_.data() + b * mass_.size());
 }
 
-// Resamples [lanes block, lanes (block + 1)): each grain's count times its mass (the product the sums add), 0 in the lanes
-// past the last resample.
+// Resamples [lanes block, lanes (block + 1)): each grain's count times its mass (the product the sums add), 0 in
+// the lanes past the last resample. Two resamples' streams at a time: one mass read and one vector product and
+// store for two draws.
 void Resamples::draw_block(std::size_t block, Lanes* out) const {
-    const std::size_t grains = mass_.size();
-    for (std::size_t l = 0; l < lanes; ++l) {
-        const std::size_t b = block * lanes + l;
-        if (b >= static_cast<std::size_t>(resamples_)) {
-            for (std::size_t g = 0; g < grains; ++g) out[g].pair[l / 2][l % 2] = 0.0;
-            continue;
-        }
+    const std::size_t grains = mass_.size(), resamples = static_cast<std::size_t>(resamples_);
+    for (std::size_t p = 0; p < lanes / 2; ++p) {
+        const std::size_t b = block * lanes + 2 * p;  // the pair's first resample
         // One stream per resample: grain g's weight is its g-th draw, the same for every plane.
-        RandomGenerator rng(seed_, RandomStream::bootstrap, b);
-        for (std::size_t g = 0; g < grains; ++g) out[g].pair[l / 2][l % 2] = poisson1(rng) * mass_[g];
+        if (b + 1 < resamples) {
+            RandomGenerator first(seed_, RandomStream::bootstrap, b), second(seed_, RandomStream::bootstrap, b + 1);
+            for (std::size_t g = 0; g < grains; ++g) {
+                const Pair counts = {poisson1(first), poisson1(second)};
+                out[g].pair[p] = counts * mass_[g];
+            }
+        } else if (b < resamples) {
+            RandomGenerator first(seed_, RandomStream::bootstrap, b);
+            for (std::size_t g = 0; g < grains; ++g) out[g].pair[p] = Pair{poisson1(first), 0.0} * mass_[g];
+        } else {
+            for (std::size_t g = 0; g < grains; ++g) out[g].pair[p] = Pair{0.0, 0.0};
+        }
     }
 }
 
