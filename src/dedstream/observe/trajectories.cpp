@@ -478,13 +478,14 @@ bool TrajectoryRecorder::first_point(std::size_t gr, double s, const DriftCrossi
 // until one is not crossed there (then no deeper one is either).
 void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vector<double>& planes,
                                                  const std::vector<std::size_t>& watched, std::size_t& drift_at,
-                                                 std::vector<PlanePoints>& out, std::vector<std::size_t>& count) const {
+                                                 PlanePoint** next_free) const {
     const auto grain = static_cast<std::int64_t>(gr);
     const std::size_t drift_begin = drift_at;
     while (drift_at < drift_by_grain_.size() && drift_crossings_[drift_by_grain_[drift_at]].grain == grain) ++drift_at;
     if (begin_[gr] == begin_[gr + 1]) return;  // never flew
     // Into room reserved for every grain (push_back was a third of the cost).
-    auto record = [&](std::size_t k, double x, double y) { out[k][count[k]++] = {x, y, grain}; };
+    // (Through each plane's next free slot: an index into the plane's vector took twice the instructions.)
+    auto record = [&](std::size_t k, double x, double y) { *next_free[k]++ = {x, y, grain}; };
     // Planes at or above the start: rare (a plane through an outlet disc); one at a time.
     const double z_start = pieces_[begin_[gr]].x0.z;
     std::size_t next = 0;
@@ -511,6 +512,10 @@ void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vect
             next_crossings_under_drag(p, planes, next, record);
             continue;
         }
+        if (falls_throughout(p)) {
+            next_crossings_falling(p, planes, next, record);
+            continue;
+        }
         // A parabola (free_crossing without drag, less the velocity no plane point needs).
         for (; next < planes.size(); ++next) {
             const double s = planes[next];
@@ -522,6 +527,35 @@ void TrajectoryRecorder::first_points_along_path(std::size_t gr, const std::vect
         }
     }
     drifts_until(never);
+}
+
+// Without drag, a piece moving down (vz >= 0) under gravity along +z, whose
+// planes finish() bounded (z_end): time_to_plane_down's branch for it, its
+// tests and its sums term by term (so the same roots and points to the bit),
+// with the piece's constants in registers (the law's general root, read
+// through memory for every plane, was most of the caustic's walk). The test
+// ManyPlanesAtOnceEqualOnePlaneAtATime holds it to the plane-by-plane search.
+bool TrajectoryRecorder::falls_throughout(const Piece& p) const {
+    return !drag_ && !std::isnan(p.z_end) && p.v0.z >= 0.0 && law_.gravity().z > 0.0;
+}
+
+template <typename Record>
+void TrajectoryRecorder::next_crossings_falling(const Piece& p, const std::vector<double>& planes, std::size_t& next,
+                                                Record&& record) const {
+    const Vec3 x0 = p.x0, v0 = p.v0, g = law_.gravity();
+    const double t0 = p.t0, t1 = p.t1, z_end = p.z_end;
+    const double vz = v0.z, vz2 = vz * vz, two_g = 2.0 * g.z;  // disc = vz vz + (2 g) h, as the law sums it
+    for (; next < planes.size(); ++next) {
+        const double s = planes[next];
+        if (!(s > x0.z && s <= z_end)) break;  // may_cross
+        const double h = s - x0.z;
+        const double disc = vz2 + two_g * h;
+        if (disc < 0.0) break;
+        const double tau = 2.0 * h / (vz + std::sqrt(disc));
+        if (!(tau > 0.0 && tau < never && t0 + tau <= t1)) break;
+        const double half_tau2 = 0.5 * tau * tau;
+        record(next, x0.x + v0.x * tau + g.x * half_tau2, x0.y + v0.y * tau + g.y * half_tau2);
+    }
 }
 
 // Under drag: the free flight's pieces walked once for all its planes (a
@@ -581,11 +615,13 @@ void TrajectoryRecorder::first_crossing_points(const std::vector<double>& planes
         watched[k] = *index;
     }
     for (auto& o : out) o.resize(last_.size());  // PlanePoint's constructor leaves them unset
-    std::vector<std::size_t> count(planes.size(), 0);
+    std::vector<PlanePoint*> next_free(planes.size());
+    for (std::size_t k = 0; k < planes.size(); ++k) next_free[k] = out[k].data();
     std::size_t drift_at = 0;
     for (std::size_t gr = 0; gr + 1 < begin_.size(); ++gr)
-        first_points_along_path(gr, planes, watched, drift_at, out, count);
-    for (std::size_t k = 0; k < planes.size(); ++k) out[k].resize(count[k]);
+        first_points_along_path(gr, planes, watched, drift_at, next_free.data());
+    for (std::size_t k = 0; k < planes.size(); ++k)
+        out[k].resize(static_cast<std::size_t>(next_free[k] - out[k].data()));
 }
 
 std::optional<Crossing> TrajectoryRecorder::first_crossing(std::int64_t grain, double s) const {
