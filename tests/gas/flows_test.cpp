@@ -8,6 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -110,6 +113,50 @@ TEST(JetsFlow, CombinesItsJetsByMomentumFlux) {
     const gas::JetsFlow one({a});
     const Vec3 p{0.3e-3, 0, 5e-3};
     EXPECT_NEAR(norm(one.velocity(p) - a.velocity(p)), 0.0, 1e-15);
+}
+
+// JetsFlow evaluates its jets two at a time from flat records (the drag
+// integration's most frequent call); it must give RoundJet's velocities,
+// summed in the jets' order, to the bit: with odd and even counts (the last
+// record half empty), points behind a jet's exit plane, beyond its exp(-40)
+// cut, in its core and past it, and the kinks of the same jets.
+TEST(JetsFlow, TwoJetsAtATimeAreRoundJetsSumToTheBit) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t count = 1; count <= 11; ++count) {
+        std::vector<gas::RoundJet> jets;
+        for (std::size_t k = 0; k < count; ++k) {
+            const double a = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(count);
+            jets.push_back({Vec3{4e-3 * std::cos(a), 4e-3 * std::sin(a), 1e-3 * u(rng)},
+                            normalized(Vec3{-0.4 * std::cos(a), -0.4 * std::sin(a), 1.0}), 8.0 + u(rng),
+                            1.5e-3 * (1.0 + 0.2 * u(rng)), 4.0 + u(rng), 0.094});
+        }
+        const gas::JetsFlow flow(jets);
+        for (int n = 0; n < 400; ++n) {
+            const Vec3 p{8e-3 * u(rng), 8e-3 * u(rng), 12e-3 + 14e-3 * u(rng)};
+            Vec3 m{};
+            for (const gas::RoundJet& j : jets) {
+                const Vec3 uj = j.velocity(p);
+                m += uj * norm(uj);
+            }
+            const double size = norm(m);
+            const Vec3 want = size > 0.0 ? m / std::sqrt(size) : Vec3{};
+            const Vec3 got = flow.velocity(p);
+            ASSERT_EQ(got.x, want.x) << count << " jets at " << p.x << ", " << p.y << ", " << p.z;
+            ASSERT_EQ(got.y, want.y);
+            ASSERT_EQ(got.z, want.z);
+            // The kinks: each jet's exit plane and core end, as RoundJet's members place them.
+            const Vec3 v{u(rng), u(rng), 8.0 + u(rng)}, a{50.0 * u(rng), 50.0 * u(rng), 200.0 * u(rng)};
+            double kink = std::numeric_limits<double>::infinity();
+            for (const gas::RoundJet& j : jets) {
+                const double along = dot(p - j.origin, j.axis);
+                for (const double plane : {gas::RoundJet::exit_plane_m, j.core_diameters * j.diameter_m})
+                    kink = std::min(kink, motion::first_plane_crossing(along - plane, dot(v, j.axis), dot(a, j.axis),
+                                                                       kink < 1e-3 ? kink : 1e-3));
+            }
+            ASSERT_EQ(flow.time_to_kink(p, v, a, 1e-3), kink);
+        }
+    }
 }
 
 // Two equal jets on one line (the same jet twice) give sqrt(2) times one

@@ -2,6 +2,10 @@
 
 #include <zlib.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -106,32 +110,116 @@ Vec3 Impingement::velocity(const Vec3& p) const {
     return {ur_over_r * p.x, ur_over_r * p.y, uz};
 }
 
-Vec3 JetsFlow::free_velocity(const Vec3& x) const {
-    // Reichardt: momentum fluxes add. Each jet's velocity lies along its axis, u_i |u_i| = axis U_i^2.
-    Vec3 m{};
-    for (const RoundJet& j : jets_) {
-        const Vec3 u = j.velocity(x);
-        m += u * norm(u);
+JetsFlow::JetsFlow(std::vector<RoundJet> jets, std::optional<Impingement> wall) : jets_(std::move(jets)), wall_(wall) {
+    terms_.resize((jets_.size() + 1) / 2, JetTerms{});
+    for (std::size_t k = 0; k < jets_.size(); ++k) {
+        const RoundJet& j = jets_[k];
+        JetTerms& t = terms_[k / 2];
+        const std::size_t l = k % 2;
+        t.present[l] = -1;
+        const double core = j.core_diameters * j.diameter_m;  // as centreline_speed
+        t.ox[l] = j.origin.x;
+        t.oy[l] = j.origin.y;
+        t.oz[l] = j.origin.z;
+        t.ax[l] = j.axis.x;
+        t.ay[l] = j.axis.y;
+        t.az[l] = j.axis.z;
+        t.half_exit_m[l] = 0.5 * j.diameter_m;
+        t.spreading[l] = j.spreading;
+        t.core_m[l] = core;
+        t.exit_speed_m_s[l] = j.exit_speed_m_s;
+        t.speed_times_core[l] = j.exit_speed_m_s * core;
     }
-    const double size = norm(m);
-    return size > 0.0 ? m / std::sqrt(size) : Vec3{};
+    if (wall_) stagnation_top_m_ = wall_->wall_z_m - wall_->height_m;
+}
+
+namespace {
+using Pair = double __attribute__((vector_size(16)));
+using PairMask = long long __attribute__((vector_size(16)));
+
+constexpr Pair both(double v) { return Pair{v, v}; }
+
+Pair sqrt_pair(Pair v) {
+#if defined(__SSE2__)
+    return _mm_sqrt_pd(v);  // correctly rounded, lane by lane, as sqrtsd (std::sqrt's instruction)
+#else
+    return Pair{std::sqrt(v[0]), std::sqrt(v[1])};
+#endif
+}
+
+// a where `take_a`, else b: lane by lane.
+Pair select(PairMask take_a, Pair a, Pair b) {
+    return reinterpret_cast<Pair>((reinterpret_cast<PairMask>(a) & take_a) | (reinterpret_cast<PairMask>(b) & ~take_a));
+}
+}  // namespace
+
+// RoundJet::velocity for every jet, summed as Reichardt's momentum fluxes:
+// the drag integration's most frequent call (~6 a step). The same
+// operations in the same order as RoundJet's, so the same bits, two jets at
+// a time: the profiles of a pass's jets, then their exponentials (a call
+// of exp among the arithmetic would make the compiler save and restore
+// every register around it), then their momentum fluxes, added in the jets'
+// order. A jet that RoundJet leaves out (behind its exit plane, or beyond
+// exp(-40)) gets a profile of 0 and so adds +0 or -0, which leaves the sum
+// as it is (it starts at +0, and a sum of nonzero terms is never -0).
+Vec3 JetsFlow::free_velocity(const Vec3& p) const {
+    constexpr std::size_t chunk = 4;  // pairs a pass holds
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    for (std::size_t first = 0; first < terms_.size(); first += chunk) {
+        const std::size_t n = std::min(chunk, terms_.size() - first);
+        const JetTerms* jets = terms_.data() + first;
+        Pair exponent[chunk], centreline[chunk], profile[chunk];
+        PairMask left_out[chunk];
+        for (std::size_t k = 0; k < n; ++k) {
+            const JetTerms& j = jets[k];
+            const Pair rx = p.x - j.ox, ry = p.y - j.oy, rz = p.z - j.oz;
+            const Pair x = rx * j.ax + ry * j.ay + rz * j.az;
+            const Pair dx = rx - j.ax * x, dy = ry - j.ay * x, dz = rz - j.az * x;
+            const Pair rho2 = dx * dx + dy * dy + dz * dz, h = j.half_exit_m + j.spreading * x;
+            exponent[k] = both(-std::log(2.0)) * rho2 / (h * h);
+            left_out[k] =
+                ~j.present | (x < both(RoundJet::exit_plane_m)) | (exponent[k] < both(-RoundJet::max_exponent));
+            centreline[k] = select(x <= j.core_m, j.exit_speed_m_s, j.speed_times_core / x);
+        }
+        for (std::size_t k = 0; k < n; ++k)
+            for (int l = 0; l < 2; ++l) profile[k][l] = left_out[k][l] ? 0.0 : std::exp(exponent[k][l]);
+        for (std::size_t k = 0; k < n; ++k) {
+            const JetTerms& j = jets[k];
+            const Pair speed = centreline[k] * profile[k];
+            const Pair ux = j.ax * speed, uy = j.ay * speed, uz = j.az * speed;
+            const Pair size = sqrt_pair(ux * ux + uy * uy + uz * uz);
+            const Pair fx = ux * size, fy = uy * size, fz = uz * size;
+            for (int l = 0; l < 2; ++l) {
+                mx += fx[l];
+                my += fy[l];
+                mz += fz[l];
+            }
+        }
+    }
+    const double size = std::sqrt(mx * mx + my * my + mz * mz);
+    if (!(size > 0.0)) return {};
+    const double scale = 1.0 / std::sqrt(size);  // as Vec3's operator/
+    return {mx * scale, my * scale, mz * scale};
 }
 
 Vec3 JetsFlow::velocity(const Vec3& x) const {
-    if (wall_ && x.z >= wall_->wall_z_m - wall_->height_m) return wall_->velocity(x);
+    if (wall_ && x.z >= stagnation_top_m_) return wall_->velocity(x);
     return free_velocity(x);
 }
 
 double JetsFlow::time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const {
     double first = std::numeric_limits<double>::infinity();
-    for (const RoundJet& j : jets_) {
-        const double along = dot(x - j.origin, j.axis), speed = dot(v, j.axis), accel = dot(a, j.axis);
-        for (const double plane : {RoundJet::exit_plane_m, j.core_diameters * j.diameter_m})
-            first = std::min(first, motion::first_plane_crossing(along - plane, speed, accel,
-                                                                 first < within ? first : within));
+    for (std::size_t k = 0; k < jets_.size(); k += 2) {
+        const JetTerms& j = terms_[k / 2];
+        const Pair along = (x.x - j.ox) * j.ax + (x.y - j.oy) * j.ay + (x.z - j.oz) * j.az;
+        const Pair speed = v.x * j.ax + v.y * j.ay + v.z * j.az, accel = a.x * j.ax + a.y * j.ay + a.z * j.az;
+        for (std::size_t l = 0; l < 2 && k + l < jets_.size(); ++l)
+            for (const double plane : {RoundJet::exit_plane_m, j.core_m[l]})
+                first = std::min(first, motion::first_plane_crossing(along[l] - plane, speed[l], accel[l],
+                                                                     first < within ? first : within));
     }
     if (wall_)
-        first = std::min(first, motion::first_plane_crossing(x.z - (wall_->wall_z_m - wall_->height_m), v.z, a.z,
+        first = std::min(first, motion::first_plane_crossing(x.z - stagnation_top_m_, v.z, a.z,
                                                              first < within ? first : within));
     return first;
 }

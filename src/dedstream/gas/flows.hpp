@@ -67,8 +67,7 @@ struct Impingement {
 // stagnation flow above it (Impingement).
 class JetsFlow final : public motion::GasFlow {
 public:
-    explicit JetsFlow(std::vector<RoundJet> jets, std::optional<Impingement> wall = std::nullopt)
-        : jets_(std::move(jets)), wall_(wall) {}
+    explicit JetsFlow(std::vector<RoundJet> jets, std::optional<Impingement> wall = std::nullopt);
     Vec3 velocity(const Vec3& x) const override;
     // The jets alone, as if no work piece were there.
     Vec3 free_velocity(const Vec3& x) const;
@@ -80,8 +79,24 @@ public:
     const std::optional<Impingement>& impingement() const { return wall_; }
 
 private:
+    // What an evaluation needs of the jets, two jets to a record, each
+    // member a pair (GCC and Clang's vector extension; SSE2 on x86-64: IEEE
+    // operations lane by lane, the roundings of scalar code): the products
+    // RoundJet's formulas form from its members (0.5 d, the core's length,
+    // the exit speed times it) taken once, as the same operations on the
+    // same numbers, so the velocity is RoundJet's to the bit. An odd count
+    // leaves the last record's second lane unused (zeros, not present).
+    using Pair = double __attribute__((vector_size(16)));
+    using PairMask = long long __attribute__((vector_size(16)));
+    struct JetTerms {
+        Pair ox, oy, oz, ax, ay, az;
+        Pair half_exit_m, spreading, core_m, exit_speed_m_s, speed_times_core;
+        PairMask present;  // all ones in a lane that holds a jet
+    };
     std::vector<RoundJet> jets_;
+    std::vector<JetTerms> terms_;
     std::optional<Impingement> wall_;
+    double stagnation_top_m_ = 0.0;  // z from which the stagnation flow holds (with a work piece)
 };
 // One jet per outlet at the carrier gas's speed there (a run's
 // inflow::ResolvedStream holds both), and the shield gas's.

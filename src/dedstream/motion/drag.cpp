@@ -5,14 +5,8 @@
 
 namespace dedstream::motion {
 
-double first_plane_crossing(double c, double b, double a, double within) {
+double first_plane_crossing_within_reach(double c, double b, double a, double within) {
     constexpr double never = std::numeric_limits<double>::infinity();
-    // A plane further than the parabola can go within `within` has no root
-    // there (|c + b s + a s^2 / 2| >= |c| - |b| s - |a| s^2 / 2 > 0): most
-    // planes a step is asked about (a jet's exit and core end, four jets).
-    // The margin keeps a root the formula below would place at `within`.
-    const double reach = std::abs(b) * within + 0.5 * std::abs(a) * within * within;
-    if (std::abs(c) > reach * (1.0 + 1e-9) + 1e-300) return never;
     double roots[2] = {never, never};
     const double half_a = 0.5 * a;
     if (half_a == 0.0) {

@@ -47,9 +47,19 @@ public:
     static constexpr double min_kink_s = 1e-7;  // closer jumps are stepped across: ~1e-17 m of error
 };
 
+// first_plane_crossing for a plane the parabola can reach within `within`.
+double first_plane_crossing_within_reach(double c, double b, double a, double within);
+
 // The first s in (GasFlow::min_kink_s, within] at which c + b s + a s^2 / 2
-// = 0 (a parabola's signed distance from a plane), infinity if none.
-double first_plane_crossing(double c, double b, double a, double within);
+// = 0 (a parabola's signed distance from a plane), infinity if none. Inline:
+// most planes a step asks about (a jet's exit and core end, four jets) are
+// out of reach, |c + b s + a s^2 / 2| >= |c| - |b| s - |a| s^2 / 2 > 0. The
+// margin keeps a root the formula would place at `within`.
+inline double first_plane_crossing(double c, double b, double a, double within) {
+    const double reach = std::abs(b) * within + 0.5 * std::abs(a) * within * within;
+    if (std::abs(c) > reach * (1.0 + 1e-9) + 1e-300) return std::numeric_limits<double>::infinity();
+    return first_plane_crossing_within_reach(c, b, a, within);
+}
 
 // Drag law and the properties of gas and grain material: the acceleration
 // of a grain of radius r at (x, v).
@@ -65,9 +75,14 @@ struct Drag {
         return grain_density_kg_m3 * d * d / (18.0 * gas_viscosity_pa_s);
     }
     Vec3 acceleration(const Vec3& x, const Vec3& v, double radius_m) const {
+        return acceleration(x, v, radius_m, relaxation_time_s(radius_m));
+    }
+    // With the grain's relaxation time already at hand (an integration step
+    // asks ~6 times for one grain): the same numbers.
+    Vec3 acceleration(const Vec3& x, const Vec3& v, double radius_m, double relaxation_s) const {
         const Vec3 slip = flow->velocity(x) - v;
         const double re = gas_density_kg_m3 * norm(slip) * 2.0 * radius_m / gas_viscosity_pa_s;
-        return slip * (drag_correction(law, re) / relaxation_time_s(radius_m));
+        return slip * (drag_correction(law, re) / relaxation_s);
     }
 };
 

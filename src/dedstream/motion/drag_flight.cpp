@@ -52,7 +52,8 @@ FlightState DragFlightLaw::stokes_uniform(const Vec3& x, const Vec3& v, double r
 // From the state (x, v) at t, where x'' = a.
 DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, const Vec3& a, double r, double h_try,
                                     std::uint32_t index) const {
-    auto f = [&](const Vec3& px, const Vec3& pv) { return acceleration(px, pv, r); };
+    const double relaxation_s = drag_.relaxation_time_s(r);  // once, not at every stage
+    auto f = [&](const Vec3& px, const Vec3& pv) { return gravity_ + drag_.acceleration(px, pv, r, relaxation_s); };
     Vec3 x1, v1, a0 = a, a1;
     const double cap = integrator_ == model::Integrator::dop853 && !closed_form_ ? max_piece_dop853_s : max_piece_s;
     double h = std::min(h_try, cap), h_next = h;
