@@ -111,12 +111,18 @@ Vec3 Impingement::velocity(const Vec3& p) const {
 }
 
 JetsFlow::JetsFlow(std::vector<RoundJet> jets, std::optional<Impingement> wall) : jets_(std::move(jets)), wall_(wall) {
-    terms_.resize((jets_.size() + 1) / 2, JetTerms{});
+    // The second lane of a last record without a jet: a jet far behind the
+    // point (its axis +z, its exit at z = 1e300), so left out as RoundJet
+    // leaves out a jet behind its exit plane; and with zero speeds, so its
+    // centreline and hence its momentum flux are +-0 (no NaN).
+    JetTerms none{};
+    none.oz = Pair{1e300, 1e300};
+    none.az = Pair{1.0, 1.0};
+    terms_.resize((jets_.size() + 1) / 2, none);
     for (std::size_t k = 0; k < jets_.size(); ++k) {
         const RoundJet& j = jets_[k];
         JetTerms& t = terms_[k / 2];
         const std::size_t l = k % 2;
-        t.present[l] = -1;
         const double core = j.core_diameters * j.diameter_m;  // as centreline_speed
         t.ox[l] = j.origin.x;
         t.oy[l] = j.origin.y;
@@ -168,21 +174,22 @@ Vec3 JetsFlow::free_velocity(const Vec3& p) const {
     for (std::size_t first = 0; first < terms_.size(); first += chunk) {
         const std::size_t n = std::min(chunk, terms_.size() - first);
         const JetTerms* jets = terms_.data() + first;
-        Pair exponent[chunk], centreline[chunk], profile[chunk];
-        PairMask left_out[chunk];
+        Pair along[chunk], exponent[chunk], centreline[chunk], profile[chunk];
         for (std::size_t k = 0; k < n; ++k) {
             const JetTerms& j = jets[k];
             const Pair rx = p.x - j.ox, ry = p.y - j.oy, rz = p.z - j.oz;
             const Pair x = rx * j.ax + ry * j.ay + rz * j.az;
             const Pair dx = rx - j.ax * x, dy = ry - j.ay * x, dz = rz - j.az * x;
             const Pair rho2 = dx * dx + dy * dy + dz * dz, h = j.half_exit_m + j.spreading * x;
+            along[k] = x;
             exponent[k] = both(-std::log(2.0)) * rho2 / (h * h);
-            left_out[k] =
-                ~j.present | (x < both(RoundJet::exit_plane_m)) | (exponent[k] < both(-RoundJet::max_exponent));
             centreline[k] = select(x <= j.core_m, j.exit_speed_m_s, j.speed_times_core / x);
         }
         for (std::size_t k = 0; k < n; ++k)
-            for (int l = 0; l < 2; ++l) profile[k][l] = left_out[k][l] ? 0.0 : std::exp(exponent[k][l]);
+            for (int l = 0; l < 2; ++l) {
+                const bool left_out = along[k][l] < RoundJet::exit_plane_m || exponent[k][l] < -RoundJet::max_exponent;
+                profile[k][l] = left_out ? 0.0 : std::exp(exponent[k][l]);
+            }
         for (std::size_t k = 0; k < n; ++k) {
             const JetTerms& j = jets[k];
             const Pair speed = centreline[k] * profile[k];

@@ -85,13 +85,11 @@ private:
     // RoundJet's formulas form from its members (0.5 d, the core's length,
     // the exit speed times it) taken once, as the same operations on the
     // same numbers, so the velocity is RoundJet's to the bit. An odd count
-    // leaves the last record's second lane unused (zeros, not present).
+    // leaves the last record's second lane without a jet (one always left out).
     using Pair = double __attribute__((vector_size(16)));
-    using PairMask = long long __attribute__((vector_size(16)));
     struct JetTerms {
         Pair ox, oy, oz, ax, ay, az;
         Pair half_exit_m, spreading, core_m, exit_speed_m_s, speed_times_core;
-        PairMask present;  // all ones in a lane that holds a jet
     };
     std::vector<RoundJet> jets_;
     std::vector<JetTerms> terms_;

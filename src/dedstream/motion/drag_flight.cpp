@@ -22,6 +22,37 @@ constexpr double kink_overshoot_s = 5e-8;
 
 double get(const Vec3& v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
 
+// A Runge-Kutta state or slope, position and velocity side by side: per
+// axis a pair (GCC and Clang's vector extension; SSE2 on x86-64), lane 0
+// the position's (or its slope's) component, lane 1 the velocity's. Both take
+// the same weights at every stage, and pairs make each weighted sum one
+// operation for both, lane by lane: the roundings of Vec3's scalar ones.
+using Pair = double __attribute__((vector_size(16)));
+struct State {
+    Pair axis[3];
+};
+State operator+(const State& a, const State& b) {
+    return {{a.axis[0] + b.axis[0], a.axis[1] + b.axis[1], a.axis[2] + b.axis[2]}};
+}
+State operator-(const State& a, const State& b) {
+    return {{a.axis[0] - b.axis[0], a.axis[1] - b.axis[1], a.axis[2] - b.axis[2]}};
+}
+State operator*(const State& a, double s) {
+    const Pair w{s, s};
+    return {{a.axis[0] * w, a.axis[1] * w, a.axis[2] * w}};
+}
+State pack(const Vec3& position, const Vec3& velocity) {
+    return {{Pair{position.x, velocity.x}, Pair{position.y, velocity.y}, Pair{position.z, velocity.z}}};
+}
+Vec3 first(const State& s) { return {s.axis[0][0], s.axis[1][0], s.axis[2][0]}; }
+Vec3 second(const State& s) { return {s.axis[0][1], s.axis[1][1], s.axis[2][1]}; }
+// y' at the state y = (x, v): (v, a(x, v)).
+template <typename Acceleration>
+[[gnu::always_inline]] inline State slope(const State& y, const Acceleration& a) {
+    const Vec3 v = second(y);
+    return pack(v, a(first(y), v));
+}
+
 using quintic::deriv;
 using quintic::eval;
 using quintic::first_reach;
@@ -87,44 +118,38 @@ DragPiece DragFlightLaw::piece_from(double t, const Vec3& x, const Vec3& v, cons
             }
         } else {
             for (int attempt = 0;; ++attempt) {
-                // Dormand-Prince 5(4): y' = (v, a(x, v)).
-                const Vec3 kx1 = v, kv1 = a0;
-                const Vec3 x2 = x + h * (kx1 * (1.0 / 5)), v2 = v + h * (kv1 * (1.0 / 5));
-                const Vec3 kx2 = v2, kv2 = f(x2, v2);
-                const Vec3 x3 = x + h * (kx1 * (3.0 / 40) + kx2 * (9.0 / 40));
-                const Vec3 v3 = v + h * (kv1 * (3.0 / 40) + kv2 * (9.0 / 40));
-                const Vec3 kx3 = v3, kv3 = f(x3, v3);
-                const Vec3 x4 = x + h * (kx1 * (44.0 / 45) - kx2 * (56.0 / 15) + kx3 * (32.0 / 9));
-                const Vec3 v4 = v + h * (kv1 * (44.0 / 45) - kv2 * (56.0 / 15) + kv3 * (32.0 / 9));
-                const Vec3 kx4 = v4, kv4 = f(x4, v4);
-                const Vec3 x5 = x + h * (kx1 * (19372.0 / 6561) - kx2 * (25360.0 / 2187) + kx3 * (64448.0 / 6561) -
-                                         kx4 * (212.0 / 729));
-                const Vec3 v5 = v + h * (kv1 * (19372.0 / 6561) - kv2 * (25360.0 / 2187) + kv3 * (64448.0 / 6561) -
-                                         kv4 * (212.0 / 729));
-                const Vec3 kx5 = v5, kv5 = f(x5, v5);
-                const Vec3 x6 = x + h * (kx1 * (9017.0 / 3168) - kx2 * (355.0 / 33) + kx3 * (46732.0 / 5247) +
-                                         kx4 * (49.0 / 176) - kx5 * (5103.0 / 18656));
-                const Vec3 v6 = v + h * (kv1 * (9017.0 / 3168) - kv2 * (355.0 / 33) + kv3 * (46732.0 / 5247) +
-                                         kv4 * (49.0 / 176) - kv5 * (5103.0 / 18656));
-                const Vec3 kx6 = v6, kv6 = f(x6, v6);
-                const Vec3 xn = x + h * (kx1 * (35.0 / 384) + kx3 * (500.0 / 1113) + kx4 * (125.0 / 192) -
-                                         kx5 * (2187.0 / 6784) + kx6 * (11.0 / 84));
-                const Vec3 vn = v + h * (kv1 * (35.0 / 384) + kv3 * (500.0 / 1113) + kv4 * (125.0 / 192) -
-                                         kv5 * (2187.0 / 6784) + kv6 * (11.0 / 84));
-                const Vec3 kx7 = vn, kv7 = f(xn, vn);
-                // Error: fifth minus fourth order.
-                auto err = [&](const Vec3& k1, const Vec3& k3, const Vec3& k4, const Vec3& k5, const Vec3& k6,
-                               const Vec3& k7) {
-                    return h * (k1 * (71.0 / 57600) - k3 * (71.0 / 16695) + k4 * (71.0 / 1920) -
-                                k5 * (17253.0 / 339200) + k6 * (22.0 / 525) - k7 * (1.0 / 40));
-                };
-                const double e = std::max(norm(err(kx1, kx3, kx4, kx5, kx6, kx7)) / position_tolerance_m,
-                                          norm(err(kv1, kv3, kv4, kv5, kv6, kv7)) / velocity_tolerance_m_s);
+                // Dormand-Prince 5(4): y' = (v, a(x, v)), position and velocity side by side (States).
+                const State y = pack(x, v), k1 = pack(v, a0);
+                const State y2 = y + (k1 * (1.0 / 5)) * h;
+                const State k2 = slope(y2, f);
+                const State y3 = y + (k1 * (3.0 / 40) + k2 * (9.0 / 40)) * h;
+                const State k3 = slope(y3, f);
+                const State y4 = y + (k1 * (44.0 / 45) - k2 * (56.0 / 15) + k3 * (32.0 / 9)) * h;
+                const State k4 = slope(y4, f);
+                const State y5 =
+                    y +
+                    (k1 * (19372.0 / 6561) - k2 * (25360.0 / 2187) + k3 * (64448.0 / 6561) - k4 * (212.0 / 729)) * h;
+                const State k5 = slope(y5, f);
+                const State y6 = y + (k1 * (9017.0 / 3168) - k2 * (355.0 / 33) + k3 * (46732.0 / 5247) +
+                                      k4 * (49.0 / 176) - k5 * (5103.0 / 18656)) *
+                                         h;
+                const State k6 = slope(y6, f);
+                const State yn = y + (k1 * (35.0 / 384) + k3 * (500.0 / 1113) + k4 * (125.0 / 192) -
+                                      k5 * (2187.0 / 6784) + k6 * (11.0 / 84)) *
+                                         h;
+                const State k7 = slope(yn, f);
+                // Error: fifth minus fourth order; its size in position and in velocity.
+                const State err = (k1 * (71.0 / 57600) - k3 * (71.0 / 16695) + k4 * (71.0 / 1920) -
+                                   k5 * (17253.0 / 339200) + k6 * (22.0 / 525) - k7 * (1.0 / 40)) *
+                                  h;
+                const Pair size2 = err.axis[0] * err.axis[0] + err.axis[1] * err.axis[1] + err.axis[2] * err.axis[2];
+                const double e =
+                    std::max(std::sqrt(size2[0]) / position_tolerance_m, std::sqrt(size2[1]) / velocity_tolerance_m_s);
                 const double factor = e > 0.0 ? std::clamp(0.9 * std::pow(e, -0.2), 0.2, 5.0) : 5.0;
                 if (e <= 1.0 || attempt > 60) {
-                    x1 = xn;
-                    v1 = vn;
-                    a1 = kv7;
+                    x1 = first(yn);
+                    v1 = second(yn);
+                    a1 = second(k7);
                     // Not shortened for accuracy at a kink: go on with the step it would have taken.
                     h_next = std::min(at_kink && attempt == 0 ? std::max(h * factor, h_free) : h * factor, max_piece_s);
                     break;
