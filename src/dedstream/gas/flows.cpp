@@ -153,6 +153,10 @@ Pair sqrt_pair(Pair v) {
 #endif
 }
 
+Pair abs_pair(Pair v) {
+    return reinterpret_cast<Pair>(reinterpret_cast<PairMask>(v) & ~PairMask{1LL << 63, 1LL << 63});
+}
+
 // a where `take_a`, else b: lane by lane.
 Pair select(PairMask take_a, Pair a, Pair b) {
     return reinterpret_cast<Pair>((reinterpret_cast<PairMask>(a) & take_a) | (reinterpret_cast<PairMask>(b) & ~take_a));
@@ -168,7 +172,8 @@ Pair select(PairMask take_a, Pair a, Pair b) {
 // order. A jet that RoundJet leaves out (behind its exit plane, or beyond
 // exp(-40)) gets a profile of 0 and so adds +0 or -0, which leaves the sum
 // as it is (it starts at +0, and a sum of nonzero terms is never -0).
-Vec3 JetsFlow::free_velocity(const Vec3& p) const {
+// Inline in velocity, the drag's virtual call: one call an evaluation, not two.
+[[gnu::always_inline]] inline Vec3 JetsFlow::sum_of_jets(const Vec3& p) const {
     constexpr std::size_t chunk = 4;  // pairs a pass holds
     double mx = 0.0, my = 0.0, mz = 0.0;
     for (std::size_t first = 0; first < terms_.size(); first += chunk) {
@@ -211,8 +216,10 @@ Vec3 JetsFlow::free_velocity(const Vec3& p) const {
 
 Vec3 JetsFlow::velocity(const Vec3& x) const {
     if (wall_ && x.z >= stagnation_top_m_) return wall_->velocity(x);
-    return free_velocity(x);
+    return sum_of_jets(x);
 }
+
+Vec3 JetsFlow::free_velocity(const Vec3& x) const { return sum_of_jets(x); }
 
 double JetsFlow::time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, double within) const {
     double first = std::numeric_limits<double>::infinity();
@@ -220,10 +227,23 @@ double JetsFlow::time_to_kink(const Vec3& x, const Vec3& v, const Vec3& a, doubl
         const JetTerms& j = terms_[k / 2];
         const Pair along = (x.x - j.ox) * j.ax + (x.y - j.oy) * j.ay + (x.z - j.oz) * j.az;
         const Pair speed = v.x * j.ax + v.y * j.ay + v.z * j.az, accel = a.x * j.ax + a.y * j.ay + a.z * j.az;
-        for (std::size_t l = 0; l < 2 && k + l < jets_.size(); ++l)
-            for (const double plane : {RoundJet::exit_plane_m, j.core_m[l]})
-                first = std::min(first, motion::first_plane_crossing(along[l] - plane, speed[l], accel[l],
+        // first_plane_crossing's reject, for both planes of both jets at once
+        // and against `within`: a plane out of reach within it is out of reach
+        // within any shorter time too (the rounded reach is monotone), so
+        // skipping it leaves `first` as the plane-by-plane loop leaves it.
+        const Pair reach =
+            (abs_pair(speed) * within + both(0.5) * abs_pair(accel) * within * within) * both(1.0 + 1e-9) +
+            both(1e-300);
+        const PairMask exit_far = abs_pair(along - both(RoundJet::exit_plane_m)) > reach;
+        const PairMask core_far = abs_pair(along - j.core_m) > reach;
+        for (std::size_t l = 0; l < 2 && k + l < jets_.size(); ++l) {
+            if (!exit_far[l])
+                first = std::min(first, motion::first_plane_crossing(along[l] - RoundJet::exit_plane_m, speed[l],
+                                                                     accel[l], first < within ? first : within));
+            if (!core_far[l])
+                first = std::min(first, motion::first_plane_crossing(along[l] - j.core_m[l], speed[l], accel[l],
                                                                      first < within ? first : within));
+        }
     }
     if (wall_)
         first = std::min(first, motion::first_plane_crossing(x.z - stagnation_top_m_, v.z, a.z,

@@ -91,6 +91,7 @@ private:
         Pair ox, oy, oz, ax, ay, az;
         Pair half_exit_m, spreading, core_m, exit_speed_m_s, speed_times_core;
     };
+    Vec3 sum_of_jets(const Vec3& x) const;
     std::vector<RoundJet> jets_;
     std::vector<JetTerms> terms_;
     std::optional<Impingement> wall_;
