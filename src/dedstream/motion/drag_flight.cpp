@@ -208,17 +208,22 @@ Vec3 DragFlightLaw::velocity(const DragPiece& p, double t) const {
 CellExit DragFlightLaw::leave_cell(const DragPiece& p, double t_now, const Vec3& lo, const Vec3& edge,
                                    const Vec3& drift) const {
     const double s_from = std::clamp((t_now - p.t0) / p.h, 0.0, 1.0);
+    // y(s) - drift (t0 + h s): the path in the drifting frame, and its hull (x and y together).
+    double path[3][6], hulls[3][6];
+    for (int k = 0; k < 3; ++k) {
+        for (int i = 0; i < 6; ++i) path[k][i] = p.c[k][i];
+        path[k][0] -= get(drift, k) * p.t0;
+        path[k][1] -= get(drift, k) * p.h;
+    }
+    to_bernstein(path[0], path[1], hulls[0], hulls[1]);
+    to_bernstein(path[2], hulls[2]);
     CellExit best;
     for (int k = 0; k < 3; ++k) {
-        // y(s) - drift (t0 + h s): the path in the drifting frame.
-        double up[6], down[6];
-        for (int i = 0; i < 6; ++i) up[i] = p.c[k][i];
-        up[0] -= get(drift, k) * p.t0;
-        up[1] -= get(drift, k) * p.h;
+        double* up = path[k];
+        double down[6];
         const double lo_k = get(lo, k), hi_k = lo_k + get(edge, k);
         // The piece's hull strictly inside the walls: it crosses neither (most axes of most pieces).
-        double hull[6];
-        to_bernstein(up, hull);
+        const double* hull = hulls[k];
         const auto [h_min, h_max] = std::minmax_element(hull, hull + 6);
         if (*h_min > lo_k && *h_max < hi_k) continue;
         for (int i = 0; i < 6; ++i) down[i] = -up[i];

@@ -107,6 +107,22 @@ void to_bernstein(const double* c, double* b) {
     }
 }
 
+// Two quintics' coefficients side by side (lane 0 the first's, lane 1 the
+// second's), each lane as the scalar loop sums it.
+void to_bernstein(const double* c0, const double* c1, double* b0, double* b1) {
+    using Pair = double __attribute__((vector_size(16)));
+    static constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
+                                           {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+    Pair c[6];
+    for (int i = 0; i < 6; ++i) c[i] = Pair{c0[i], c1[i]};
+    for (int k = 0; k < 6; ++k) {
+        Pair sum{0.0, 0.0};
+        for (int i = 0; i <= k; ++i) sum += binom[k][i] / binom[5][i] * c[i];
+        b0[k] = sum[0];
+        b1[k] = sum[1];
+    }
+}
+
 double first_reach(const double* c, double s_from) {
     double q[6];
     std::copy(c, c + 6, q);

@@ -15,6 +15,8 @@ inline double deriv(const double* c, double s) {
 
 // Power to Bernstein coefficients on [0, 1].
 void to_bernstein(const double* c, double* b);
+// Of two quintics at once (the same numbers as one at a time).
+void to_bernstein(const double* c0, const double* c1, double* b0, double* b1);
 
 // The first s in [s_from, 1] with p(s) >= 0, where p starts below 0 or, on
 // the wall (p = 0 within round-off), heads back (p' < 0): the start does not
