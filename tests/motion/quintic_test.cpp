@@ -112,3 +112,35 @@ TEST(Quintic, AGrazingPairOfRootsIsNotMissed) {
         EXPECT_LE(s, 0.4 + gap + 1e-13) << gap;
     }
 }
+
+// The Bernstein coefficients are computed two at a time (and for two
+// quintics at once in the cell exits): the same numbers, to the bit, as the
+// plain sum b_k = 0.0 + sum over i <= k of C(k, i) / C(5, i) c_i in order.
+TEST(Quintic, BernsteinCoefficientsTwoAtATimeAreThePlainSumsToTheBit) {
+    const double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
+                                {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), scale(-12.0, 2.0);
+    for (int n = 0; n < 2000; ++n) {
+        double c[6], d[6], want_c[6], want_d[6];
+        for (int i = 0; i < 6; ++i) {
+            c[i] = u(rng) * std::pow(10.0, scale(rng));
+            d[i] = u(rng) * std::pow(10.0, scale(rng));
+        }
+        for (int k = 0; k < 6; ++k) {
+            want_c[k] = want_d[k] = 0.0;
+            for (int i = 0; i <= k; ++i) {
+                want_c[k] += binom[k][i] / binom[5][i] * c[i];
+                want_d[k] += binom[k][i] / binom[5][i] * d[i];
+            }
+        }
+        double one[6], b0[6], b1[6];
+        quintic::to_bernstein(c, one);
+        quintic::to_bernstein(c, d, b0, b1);
+        for (int k = 0; k < 6; ++k) {
+            ASSERT_EQ(one[k], want_c[k]) << k;
+            ASSERT_EQ(b0[k], want_c[k]) << k;
+            ASSERT_EQ(b1[k], want_d[k]) << k;
+        }
+    }
+}

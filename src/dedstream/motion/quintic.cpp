@@ -88,36 +88,39 @@ double first_nonnegative(const double* q, const double* b, double s0, double s1,
 
 }  // namespace
 
-// b_k = sum over i <= k of C(k, i) / C(5, i) c_i, summed from i = 0 onto 0.0.
-// Two coefficients at a time (b_k and b_k+1 side by side in a pair: GCC and
-// Clang's vector extension, SSE2 on x86-64), the terms both have together,
-// then b_k+1's last one: each lane's operations in the scalar loop's order,
-// so the same bits. Every crossing search computes it (~2 million times in
-// a run of 3000 grains with the jets).
+namespace {
+// The weight of c_i in b_k: C(k, i) / C(5, i).
+constexpr double bernstein_weight(int k, int i) {
+    constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
+                                    {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+    return binom[k][i] / binom[5][i];
+}
+using Pair = double __attribute__((vector_size(16)));
+}  // namespace
+
+// b_k = sum over i <= k of bernstein_weight(k, i) c_i, summed from i = 0 onto
+// 0.0. Two coefficients at a time (b_k and b_k+1 side by side in a pair: GCC
+// and Clang's vector extension, SSE2 on x86-64), the terms both have
+// together, then b_k+1's last one: each lane's operations in the scalar
+// loop's order, so the same bits. Every crossing search computes it (~2
+// million times in a run of 3000 grains with the jets).
 void to_bernstein(const double* c, double* b) {
-    using Pair = double __attribute__((vector_size(16)));
-    static constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
-                                           {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
-    auto weight = [](int k, int i) { return binom[k][i] / binom[5][i]; };
     for (int k = 0; k < 6; k += 2) {
         Pair sum{0.0, 0.0};
-        for (int i = 0; i <= k; ++i) sum += Pair{weight(k, i), weight(k + 1, i)} * c[i];
+        for (int i = 0; i <= k; ++i) sum += Pair{bernstein_weight(k, i), bernstein_weight(k + 1, i)} * c[i];
         b[k] = sum[0];
-        b[k + 1] = sum[1] + weight(k + 1, k + 1) * c[k + 1];
+        b[k + 1] = sum[1] + bernstein_weight(k + 1, k + 1) * c[k + 1];
     }
 }
 
 // Two quintics' coefficients side by side (lane 0 the first's, lane 1 the
 // second's), each lane as the scalar loop sums it.
 void to_bernstein(const double* c0, const double* c1, double* b0, double* b1) {
-    using Pair = double __attribute__((vector_size(16)));
-    static constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
-                                           {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
     Pair c[6];
     for (int i = 0; i < 6; ++i) c[i] = Pair{c0[i], c1[i]};
     for (int k = 0; k < 6; ++k) {
         Pair sum{0.0, 0.0};
-        for (int i = 0; i <= k; ++i) sum += binom[k][i] / binom[5][i] * c[i];
+        for (int i = 0; i <= k; ++i) sum += bernstein_weight(k, i) * c[i];
         b0[k] = sum[0];
         b1[k] = sum[1];
     }
