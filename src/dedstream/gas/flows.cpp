@@ -153,8 +153,9 @@ Pair sqrt_pair(Pair v) {
 #endif
 }
 
+// |v| lane by lane, as std::abs: the sign bits cleared.
 Pair abs_pair(Pair v) {
-    return reinterpret_cast<Pair>(reinterpret_cast<PairMask>(v) & ~PairMask{1LL << 63, 1LL << 63});
+    return reinterpret_cast<Pair>(reinterpret_cast<PairMask>(v) & ~reinterpret_cast<PairMask>(both(-0.0)));
 }
 
 // a where `take_a`, else b: lane by lane.
