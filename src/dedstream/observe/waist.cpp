@@ -125,32 +125,34 @@ Waist waist_of(const std::vector<double>& z_m, const std::vector<double>& d86_m)
 Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples, std::size_t keep_bytes)
     : mass_(std::move(sample_mass_kg)), seed_(seed), resamples_(std::max(resamples, 0)) {
     const std::size_t blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
-    if (blocks * mass_.size() * sizeof(Lanes) > keep_bytes) return;
+    if (blocks * mass_.size() * sizeof(Counts) > keep_bytes) return;
     kept_.resize(blocks * mass_.size());
     for (std::size_t b = 0; b < blocks; ++b) draw_block(b, kept_.data() + b * mass_.size());
 }
 
-// Resamples [lanes block, lanes (block + 1)): each grain's count times its mass (the product the sums add), 0 in
-// the lanes past the last resample. Two resamples' streams at a time: one mass read and one vector product and
-// store for two draws.
-void Resamples::draw_block(std::size_t block, Lanes* out) const {
+// Resamples [lanes block, lanes (block + 1)): each grain's count, 0 in the lanes past the last resample. One
+// stream per resample: grain g's count is its g-th draw, the same for every plane.
+void Resamples::draw_block(std::size_t block, Counts* out) const {
     const std::size_t grains = mass_.size(), resamples = static_cast<std::size_t>(resamples_);
-    for (std::size_t p = 0; p < lanes / 2; ++p) {
-        const std::size_t b = block * lanes + 2 * p;  // the pair's first resample
-        // One stream per resample: grain g's weight is its g-th draw, the same for every plane.
-        if (b + 1 < resamples) {
-            RandomGenerator first(seed_, RandomStream::bootstrap, b), second(seed_, RandomStream::bootstrap, b + 1);
-            for (std::size_t g = 0; g < grains; ++g) {
-                const Pair counts = {poisson1(first), poisson1(second)};
-                out[g].pair[p] = counts * mass_[g];
-            }
-        } else if (b < resamples) {
-            RandomGenerator first(seed_, RandomStream::bootstrap, b);
-            for (std::size_t g = 0; g < grains; ++g) out[g].pair[p] = Pair{poisson1(first), 0.0} * mass_[g];
+    for (std::size_t l = 0; l < lanes; ++l) {
+        const std::size_t r = block * lanes + l;
+        if (r < resamples) {
+            RandomGenerator rng(seed_, RandomStream::bootstrap, r);
+            for (std::size_t g = 0; g < grains; ++g) out[g].lane[l] = static_cast<std::uint8_t>(poisson1(rng));
         } else {
-            for (std::size_t g = 0; g < grains; ++g) out[g].pair[p] = Pair{0.0, 0.0};
+            for (std::size_t g = 0; g < grains; ++g) out[g].lane[l] = 0;
         }
     }
+}
+
+// The weights the sums add: each count times its grain's mass (the products are exact conversions then one
+// rounding, as when they were drawn as doubles).
+void Resamples::weigh(const Counts* counts, Lanes* out) const {
+    for (std::size_t g = 0; g < mass_.size(); ++g)
+        for (std::size_t p = 0; p < lanes / 2; ++p)
+            out[g].pair[p] =
+                Pair{static_cast<double>(counts[g].lane[2 * p]), static_cast<double>(counts[g].lane[2 * p + 1])} *
+                mass_[g];
 }
 
 namespace {
@@ -216,19 +218,21 @@ void d86_of_block(const PlaneRadii& plane, const Resamples::Lanes* weights, std:
 std::vector<std::vector<double>> Resamples::d86(const std::vector<PlaneRadii>& planes) const {
     std::vector<std::vector<double>> out(static_cast<std::size_t>(resamples_), std::vector<double>(planes.size(), nan));
     const std::size_t grains = mass_.size(), blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
-    std::vector<Lanes> drawn(kept_.empty() ? grains : 0);
+    std::vector<Counts> drawn(kept_.empty() ? grains : 0);
+    std::vector<Lanes> weights(grains);
     std::vector<Sums> kept;
     for (std::size_t b = 0; b < blocks; ++b) {
-        const Lanes* weights = kept_.data() + b * grains;
+        const Counts* counts = kept_.data() + b * grains;
         if (kept_.empty()) {
             draw_block(b, drawn.data());
-            weights = drawn.data();
+            counts = drawn.data();
         }
+        weigh(counts, weights.data());
         const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples_) - b * lanes);
         for (std::size_t p = 0; p < planes.size(); ++p) {
             if (planes[p].r2.empty()) continue;
             double d86[lanes];
-            d86_of_block(planes[p], weights, used, kept, d86);
+            d86_of_block(planes[p], weights.data(), used, kept, d86);
             for (std::size_t l = 0; l < used; ++l) out[b * lanes + l][p] = d86[l];
         }
     }

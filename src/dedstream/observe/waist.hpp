@@ -78,12 +78,19 @@ public:
         double lane(std::size_t l) const { return pair[l / 2][l % 2]; }
     };
 
+    // Sixteen resamples' Poisson counts of one grain (at most 13): kept as bytes, a sixteenth of the weights'
+    // memory (a small run's 1.7 MB of kept weights cost 400 first-touch page faults, 3 ms on a virtual machine).
+    struct Counts {
+        std::uint8_t lane[lanes];
+    };
+
 private:
-    void draw_block(std::size_t block, Lanes* out) const;
+    void draw_block(std::size_t block, Counts* out) const;
+    void weigh(const Counts* counts, Lanes* out) const;
     std::vector<double> mass_;
     std::uint64_t seed_;
     int resamples_;
-    std::vector<Lanes> kept_;  // [block * grains + grain], when kept
+    std::vector<Counts> kept_;  // [block * grains + grain], when kept
 };
 
 // Fills the bootstrap's errors into `waist` (a waist inside the domain).
