@@ -1,6 +1,7 @@
 #include "dedstream/motion/quintic.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -89,11 +90,18 @@ double first_nonnegative(const double* q, const double* b, double s0, double s1,
 }  // namespace
 
 namespace {
-// The weight of c_i in b_k: C(k, i) / C(5, i).
-constexpr double bernstein_weight(int k, int i) {
+// The weight of c_i in b_k: C(k, i) / C(5, i), a table computed by the compiler (as a function called in the
+// loops, it was not folded: a division per term, a third of a jets run's time).
+constexpr std::array<std::array<double, 6>, 6> bernstein_weights = [] {
     constexpr double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
                                     {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
-    return binom[k][i] / binom[5][i];
+    std::array<std::array<double, 6>, 6> w{};
+    for (std::size_t k = 0; k < 6; ++k)
+        for (std::size_t i = 0; i < 6; ++i) w[k][i] = binom[k][i] / binom[5][i];
+    return w;
+}();
+constexpr double bernstein_weight(int k, int i) {
+    return bernstein_weights[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
 }
 using Pair = double __attribute__((vector_size(16)));
 }  // namespace
