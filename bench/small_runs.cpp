@@ -10,7 +10,8 @@
 //       whole processes, in turn (A B C A B C ...: a machine whose speed drifts
 //       slows all alike), N rounds after two of warm-up; the medians [min, max]
 //       of the wall times and of the case's library wall (its summary's
-//       wall_seconds), against the goals of issue 27.
+//       wall_seconds), against the goals of issue 27; then what a page of fresh
+//       memory costs at its first touch (a fresh process pays it for every page).
 //   build/bench/small_runs --phases [--runs N] [--set KEY=VALUE]...
 //       The same case (with the --set keys too) in this process (run_case), each variant in turn: all
 //       observers, the caustic off (observe.caustic_step_mm = 0), no work plane
@@ -27,6 +28,7 @@
 //       'gas.model="jets"', the walks' own cost (all observers less no work plane).
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,6 +41,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "dedstream/core/parallel.hpp"
@@ -107,6 +110,27 @@ double library_wall_ms(const std::string& file) {
     return 1e3 * std::strtod(s.c_str() + at + 15, nullptr);
 }
 
+// What touching fresh memory costs on this machine: the median over `runs` of the microseconds a 4 KiB page
+// takes on its first write (16 MiB mapped anew each time; the kernel's page fault and zeroing), and the same
+// with transparent huge pages asked for (madvise MADV_HUGEPAGE). A small run's page faults (perf stat -e
+// page-faults) times the first figure is what its memory costs it.
+std::pair<double, double> first_touch_us_per_page(int runs) {
+    constexpr std::size_t bytes = std::size_t{16} << 20, page = 4096;
+    std::vector<double> plain, huge;
+    for (int k = 0; k < runs; ++k)
+        for (const bool thp : {false, true}) {
+            void* map = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+            if (map == MAP_FAILED) return {0.0, 0.0};
+            if (thp) madvise(map, bytes, MADV_HUGEPAGE);
+            auto* p = static_cast<volatile char*>(map);
+            const auto start = Clock::now();
+            for (std::size_t at = 0; at < bytes; at += page) p[at] = 1;
+            (thp ? huge : plain).push_back(1000.0 * ms(Clock::now() - start) / (bytes / page));
+            munmap(map, bytes);
+        }
+    return {stats_of(plain).median, stats_of(huge).median};
+}
+
 int processes(int runs, const std::string& dedstream) {
     const std::string json = "/tmp/small_runs_" + std::to_string(getpid()) + ".json";
     std::vector<std::string> run = {dedstream, "run", "--quiet", "--json"};
@@ -139,6 +163,9 @@ int processes(int runs, const std::string& dedstream) {
                 "1000-grain case, whole process", w.median, w.min, w.max, w.median - 4.0 * t.median);
     std::printf("  %-34s %8.2f [%.2f, %.2f]   (goal: below 6 ms)\n", "1000-grain case, library wall", l.median, l.min,
                 l.max);
+    const auto [plain, huge] = first_touch_us_per_page(std::min(runs, 5));
+    std::printf("  %-34s %8.2f us a 4 KiB page (%.2f with transparent huge pages)\n", "first touch of fresh memory",
+                plain, huge);
     return 0;
 }
 
