@@ -222,11 +222,11 @@ std::vector<std::vector<double>> Resamples::d86(const std::vector<PlaneRadii>& p
     std::vector<Lanes> weights(grains);
     std::vector<Sums> kept;
     for (std::size_t b = 0; b < blocks; ++b) {
-        const Counts* counts = kept_.data() + b * grains;
-        if (kept_.empty()) {
+        const Counts* counts = drawn.data();
+        if (kept_.empty())
             draw_block(b, drawn.data());
-            counts = drawn.data();
-        }
+        else
+            counts = kept_.data() + b * grains;
         weigh(counts, weights.data());
         const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples_) - b * lanes);
         for (std::size_t p = 0; p < planes.size(); ++p) {
