@@ -60,7 +60,7 @@ TEST(TomlInput, DeepDottedKeysAndHeadersAreRefusedBeforeTheParser) {
 // A byte the parser's key rule does not expect (fuzz_case_file's finding: a NUL after '[') is a parse error
 // naming the line and column, in every build (toml++'s internal assertion, compiled with the library, is off).
 TEST(TomlInput, AnUnexpectedByteInATableHeaderIsAParseError) {
-    const std::string text = std::string("[\0@powder]\ngrains = 200\n", 23);
+    const std::string text = std::string("[\0@powder]\ngrains = 200\n", 24);
     const std::string message = message_of([&] { parse_case_text(text, "nul.toml"); });
     EXPECT_NE(message.find("nul.toml:1:2: malformed case file"), std::string::npos) << message;
 }
