@@ -36,13 +36,18 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/version.hpp.in
 target_include_directories(dedstream_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                                  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dedstream_lib PUBLIC fmt::fmt-header-only nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(dedstream_lib PUBLIC nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# fmt without libfmt.so either (top CMakeLists.txt): its headers, its implementation compiled once in
+# io/fmt_implementation.cpp (header-only fmt compiled the implementation into every file: +40 % build time).
+get_target_property(dedstream_fmt_includes fmt::fmt-header-only INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(dedstream_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${dedstream_fmt_includes}>)
 # toml++ without libtomlplusplus.so (top CMakeLists.txt): its headers, its implementation compiled in
 # io/toml_implementation.cpp (which must not take the precompiled toml++ header, compiled without it).
 get_target_property(dedstream_toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(dedstream_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${dedstream_toml_includes}>)
 target_compile_definitions(dedstream_lib PUBLIC TOML_HEADER_ONLY=0)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/io/toml_implementation.cpp PROPERTIES
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dedstream/io/toml_implementation.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/dedstream/io/fmt_implementation.cpp PROPERTIES
                             SKIP_PRECOMPILE_HEADERS ON)
 # The calibration's optimiser, NLopt: its header, and the shared library loaded on first use by its soname
 # (calibrate/nlopt_library.cpp), so that no call but `dedstream calibrate` loads it.
