@@ -21,7 +21,7 @@ option(DEDSTREAM_STATIC_RUNTIME "Link build/dedstream with libstdc++ and libgomp
 
 # All dependencies are Debian packages (see scripts/install-deps.sh and README).
 # toml++'s headers: the library compiles its implementation once (src/dedstream/io/toml_implementation.cpp) rather
-# than linking Debian's libtomlplusplus.so, and fmt is used header-only rather than as libfmt.so: with libstdc++
+# than linking Debian's libtomlplusplus.so, and fmt's (io/fmt_implementation.cpp) rather than libfmt.so: with libstdc++
 # linked statically (DEDSTREAM_STATIC_RUNTIME), neither then loads libstdc++.so at start-up.
 find_package(tomlplusplus REQUIRED)      # case files and --set values
 find_package(CLI11 REQUIRED)             # command line

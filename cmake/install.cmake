@@ -69,8 +69,8 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "libnlopt0")
 # Python 3 with numpy, scipy and matplotlib draw the figures of `reproduce` and `plot`; runs need none of it.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "python3-numpy, python3-scipy, python3-matplotlib")
-# The static library's public dependencies are header libraries (fmt header-only, toml++'s declarations: its
-# implementation is in the library), zlib and NLopt (config: find_dependency).
+# The static library's public dependencies are header libraries (fmt's and toml++'s declarations: their
+# implementations are in the library), zlib and NLopt (config: find_dependency).
 # (VTK is no dependency of the library: it loads the runtime package's VTK plugin when a program reads a VTK field.)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
     "dedstream (= ${PROJECT_VERSION}), libfmt-dev, nlohmann-json3-dev, libtomlplusplus-dev, zlib1g-dev, libnlopt-dev")
