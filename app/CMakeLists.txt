@@ -19,7 +19,8 @@ endif()
 dedstream_defaults(dedstream)
 dedstream_link_time_optimised(dedstream)
 if(DEDSTREAM_PCH)
-  target_precompile_headers(dedstream PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <toml++/toml.h> <fmt/format.h>)
+  target_precompile_headers(dedstream PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>
+                            ${PROJECT_SOURCE_DIR}/src/dedstream/io/toml.hpp <fmt/format.h>)
 endif()
 # The executable lands at build/dedstream (the interface other tools rely on).
 set_target_properties(dedstream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

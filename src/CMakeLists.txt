@@ -80,8 +80,9 @@ if(DEDSTREAM_BUILD_FUZZERS)
   target_compile_options(dedstream_lib PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
 endif()
 if(DEDSTREAM_PCH)
-  target_precompile_headers(dedstream_lib PRIVATE <toml++/toml.h> <nlohmann/json.hpp> <fmt/format.h> <string>
-                            <vector> <filesystem>)
+  # toml++ through io/toml.hpp, as every file includes it (its fix of toml++'s character classes).
+  target_precompile_headers(dedstream_lib PRIVATE ${PROJECT_SOURCE_DIR}/src/dedstream/io/toml.hpp <nlohmann/json.hpp>
+                            <fmt/format.h> <string> <vector> <filesystem>)
 endif()
 
 # The VTK plugin: the VTK reader and its C entry points, with the library's code it calls (the grid flow, the

@@ -40,8 +40,9 @@ function(dedstream_test_executable target)
       ${target} PRIVATE $<$<CONFIG:Release>:-O1>
                         $<$<AND:$<CONFIG:Release>,$<CXX_COMPILER_ID:GNU>>:-Wno-array-bounds -Wno-stringop-overflow>)
   if(DEDSTREAM_PCH)
-    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <toml++/toml.h>
-                              <fmt/format.h> <vector> <string> <filesystem>)
+    target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
+                              ${PROJECT_SOURCE_DIR}/src/dedstream/io/toml.hpp <fmt/format.h> <vector> <string>
+                              <filesystem>)
   endif()
   # Golden outputs recorded before a refactor (tests/golden/golden_output_test.cpp); the source tree's data.
   target_compile_definitions(${target} PRIVATE

@@ -65,6 +65,31 @@ TEST(TomlInput, AnUnexpectedByteInATableHeaderIsAParseError) {
     EXPECT_NE(message.find("nul.toml:1:2: malformed case file"), std::string::npos) << message;
 }
 
+// A non-ASCII character where the parser looks for whitespace (fuzz_sweep_file's finding: toml++ 3.3's character
+// class reached `default: unreachable` for U+00A1, U+3001 and the rest of its first, twelfth and last blocks;
+// io/toml.hpp makes that default "not whitespace") is a parse error naming it, under UBSan too.
+TEST(TomlInput, ANonAsciiCharacterWhereWhitespaceMayBeIsAParseError) {
+    const struct {
+        std::string text, where, seen;
+    } cases[] = {
+        {"[powder]\n\u00a1grains = 200\n", "c.toml:2:1: malformed case file", "saw '\u00a1'"},
+        {"[powder]\ngrains = 200 \u3001\n", "c.toml:2:14: malformed case file", "saw '\u3001'"},
+        {"[powder]\ngrains = 200\u00e9\n", "c.toml:2:13: malformed case file", "saw '\u00e9'"},
+        {"[powder]\ngrains = 200 \ufefe\n", "c.toml:2:14: malformed case file", "saw '\ufefe'"},
+    };
+    for (const auto& c : cases) {
+        const std::string message = message_of([&] { parse_case_text(c.text, "c.toml"); });
+        EXPECT_NE(message.find(c.where), std::string::npos) << message;
+        EXPECT_NE(message.find(c.seen), std::string::npos) << message;
+    }
+    // What the class does hold is still whitespace, which TOML does not allow: toml++ names it as such.
+    for (const std::string space : {"\u00a0", "\u3000", "\ufeff"}) {
+        const std::string message = message_of([&] { parse_case_text("grains = 200" + space + "\n", "w.toml"); });
+        EXPECT_NE(message.find("w.toml:1:13: malformed case file"), std::string::npos) << message;
+        EXPECT_NE(message.find("expected space or tab"), std::string::npos) << message;
+    }
+}
+
 TEST(TomlInput, DepthCountsKeysAndBracketsButNotStringsOrComments) {
     EXPECT_EQ(toml_nesting_depth("a = 1\n"), 1u);
     EXPECT_EQ(toml_nesting_depth("a.b = 1\n"), 2u);

@@ -29,7 +29,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 #include <nlohmann/json.hpp>
 
 #include "dedstream/calibrate/measured_file.hpp"

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/key_text.hpp"
 #include "dedstream/io/case_error.hpp"

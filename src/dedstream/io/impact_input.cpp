@@ -4,7 +4,7 @@
 #include <cctype>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/io/case_error.hpp"

@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/model/case.hpp"

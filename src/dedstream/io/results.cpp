@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/core/sphere.hpp"

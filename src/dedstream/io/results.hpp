@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 #include <nlohmann/json.hpp>
 
 #include "dedstream/inflow/inflow_source.hpp"

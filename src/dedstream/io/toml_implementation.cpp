@@ -9,4 +9,4 @@
 #undef NDEBUG
 #define TOML_ASSERT(expr) static_cast<void>(0)
 #define TOML_IMPLEMENTATION
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"

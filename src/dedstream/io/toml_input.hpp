@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 namespace dedstream::io {
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/model/case.hpp"
 #include "dedstream/sweep/sweep_spec.hpp"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 namespace dedstream::sweep {
 

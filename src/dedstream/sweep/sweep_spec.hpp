@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include <toml++/toml.h>
+#include "dedstream/io/toml.hpp"
 
 #include "dedstream/model/case.hpp"
 
