@@ -23,9 +23,9 @@ set(package_dir ${PROJECT_BINARY_DIR}/python/dedstream)
 # with DEDSTREAM_LTO, as before; CI (.ci/run) turns it off: the module then links the library's plain code, as the
 # tests and benchmarks do.
 option(DEDSTREAM_PYTHON_LTO "Link the Python module with link-time optimisation (pybind11's default)" ${DEDSTREAM_LTO})
-if(NOT DEDSTREAM_PYTHON_LTO)
-  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)  # (defined: pybind11_add_module adds no -flto)
-endif()
+# Defined either way, so that pybind11_add_module sets the module's INTERPROCEDURAL_OPTIMIZATION from it rather
+# than adding -flto itself: the library's -fno-lto for a target without it (src/CMakeLists.txt) then agrees.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ${DEDSTREAM_PYTHON_LTO})
 pybind11_add_module(dedstream_core MODULE ${CMAKE_CURRENT_SOURCE_DIR}/core/module.cpp)
 target_link_libraries(dedstream_core PRIVATE dedstream_lib)
 dedstream_defaults(dedstream_core)

@@ -75,6 +75,12 @@ dedstream_defaults(dedstream_lib)
 if(DEDSTREAM_LTO)
   # Both the IR (for build/dedstream's link-time optimisation) and plain code (for everything else).
   target_compile_options(dedstream_lib PRIVATE -flto=auto -ffat-lto-objects)
+  # ... which a program links as plain code only when told: GCC's linker plugin otherwise finds the IR and
+  # optimises the whole library again at every link, serially (14 s for a benchmark, 20 s for the test suite
+  # or the Python module, 0.3 s with -fno-lto). So every program or module without INTERPROCEDURAL_OPTIMIZATION
+  # (the tests, the benchmarks, the plugins, a consumer of the installed package) links with -fno-lto.
+  target_link_options(dedstream_lib INTERFACE
+                      $<$<NOT:$<BOOL:$<TARGET_PROPERTY:INTERPROCEDURAL_OPTIMIZATION>>>:-fno-lto>)
 endif()
 if(DEDSTREAM_BUILD_FUZZERS)
   target_compile_options(dedstream_lib PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
