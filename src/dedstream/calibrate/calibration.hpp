@@ -29,11 +29,11 @@
 #include <string_view>
 #include <vector>
 
-#include "dedstream/io/toml.hpp"
 #include <nlohmann/json.hpp>
 
 #include "dedstream/calibrate/measured_file.hpp"
 #include "dedstream/io/key_schema.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/model/case.hpp"
 
 namespace dedstream::calibrate {

@@ -10,10 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "dedstream/io/toml.hpp"
-
 #include "dedstream/core/key_text.hpp"
 #include "dedstream/io/case_error.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/model/case.hpp"
 
 namespace dedstream::io {

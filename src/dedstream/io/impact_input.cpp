@@ -4,11 +4,11 @@
 #include <cctype>
 
 #include <fmt/format.h>
-#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/io/toml_input.hpp"
 
 namespace dedstream::io {

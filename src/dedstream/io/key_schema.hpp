@@ -19,9 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "dedstream/io/toml.hpp"
-
 #include "dedstream/core/constants.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/model/case.hpp"
 
 namespace dedstream::io {

@@ -15,7 +15,6 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include "dedstream/io/toml.hpp"
 
 #include "dedstream/core/constants.hpp"
 #include "dedstream/core/sphere.hpp"
@@ -24,6 +23,7 @@
 #include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/io/case_error.hpp"
 #include "dedstream/io/case_file.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/model/size_distribution.hpp"
 
 namespace dedstream::io {

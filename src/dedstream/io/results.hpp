@@ -6,10 +6,10 @@
 #include <string_view>
 #include <vector>
 
-#include "dedstream/io/toml.hpp"
 #include <nlohmann/json.hpp>
 
 #include "dedstream/inflow/inflow_source.hpp"
+#include "dedstream/io/toml.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/observe/events.hpp"
 #include "dedstream/simulation.hpp"

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "dedstream/io/toml.hpp"
-
 #include "dedstream/model/case.hpp"
 #include "dedstream/sweep/sweep_spec.hpp"
 

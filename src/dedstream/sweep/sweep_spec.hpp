@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "dedstream/io/toml.hpp"
-
 #include "dedstream/model/case.hpp"
 
 namespace dedstream::sweep {
