@@ -82,7 +82,8 @@ endif()
 # Link-time optimisation lets the event loop inline the contact and geometry
 # helpers that live in other files (measured in bench/engine_compare). Only
 # the shipped binary is linked with it: the library is compiled to fat LTO
-# objects (GCC), which the tests and benchmarks link as plain code, fast.
+# objects (GCC), which the tests and benchmarks link as plain code, fast
+# (with -fno-lto, which the library's interface adds: src/CMakeLists.txt).
 include(CheckIPOSupported)
 check_ipo_supported(RESULT DEDSTREAM_IPO_SUPPORTED OUTPUT DEDSTREAM_IPO_WHY)
 set(DEDSTREAM_LTO_DEFAULT OFF)
