@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <thread>
 #include <vector>
 
 #include "dedstream/core/parallel.hpp"
@@ -526,85 +524,138 @@ TEST(Trajectories, UnderDragTheKeptCrossingsFollowContactDrifts) {
     EXPECT_GT(rec.first_crossing(0, 5.5e-3)->time_s, 2e-6);
 }
 
-// The first flights walked on a second thread while the engine runs give the
-// numbers finish() alone gives, to the bit: two recorders of one run.
-TEST(Trajectories, UnderDragTheBackgroundWalkGivesTheSameCrossings) {
-    const model::Case c = jets_with_contacts(400);
+namespace {
+
+// Two recorders of one run, one following the engine's pieces (on_drag_piece)
+// and one walking every path again in finish() (the reference): the same
+// kept rows to the bit, every watched plane's points and the stand-offs'
+// times, positions and velocities. Returns the grains the first followed.
+std::int64_t expect_engine_pieces_give_the_reference_rows(const model::Case& c, std::int64_t min_contacts) {
     const std::vector<double> planes = watched_planes(c);
-    TrajectoryRecorder background(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
-                                  c.domain.standoffs_m);
-    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
+    TrajectoryRecorder online(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
+                              c.domain.standoffs_m);
+    TrajectoryRecorder reference(motion::FlightLaw::of(c), c.powder.grains, planes, inflow::ResolvedStream(c).drag,
                                  c.domain.standoffs_m);
-    background.walk_in_background(true);
-    at_finish.walk_in_background(false);
+    reference.follow_engine_pieces(false);
+    EXPECT_TRUE(online.wants_drag_pieces());
+    EXPECT_FALSE(reference.wants_drag_pieces());
     RunOptions o;
     o.work_plane = false;
-    o.observers = {&background, &at_finish};
+    o.observers = {&online, &reference};
     const RunResult r = run_case(c, o);
-    ASSERT_GT(r.contacts, 50);
-    // Every grain has left: the second thread can walk every first flight (given the time to).
-    for (int k = 0; k < 2000 && background.walked_in_background() < c.powder.grains; ++k)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    EXPECT_EQ(background.walked_in_background(), c.powder.grains);
-    EXPECT_EQ(at_finish.walked_in_background(), 0);
-    background.finish();
-    at_finish.finish();
+    EXPECT_GT(r.contacts, min_contacts);
+    online.finish();
+    reference.finish();
+    EXPECT_EQ(reference.followed_online(), 0);
     std::vector<TrajectoryRecorder::PlanePoints> a, b;
-    background.first_crossing_points(planes, a);
-    at_finish.first_crossing_points(planes, b);
-    EXPECT_GT(equal_plane_points(a, b, planes), 20000u);
+    online.first_crossing_points(planes, a);
+    reference.first_crossing_points(planes, b);
+    EXPECT_GT(equal_plane_points(a, b, planes), 10u * static_cast<std::size_t>(c.powder.grains));
     for (const double s : c.domain.standoffs_m) {
         std::vector<double> ta, tb;
-        background.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
+        online.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
             ta.insert(ta.end(), {static_cast<double>(g), t, x.x, x.y, x.z, v.x, v.y, v.z});
         });
-        at_finish.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
+        reference.for_each_first_crossing(s, [&](std::int64_t g, double t, const Vec3& x, const Vec3& v) {
             tb.insert(tb.end(), {static_cast<double>(g), t, x.x, x.y, x.z, v.x, v.y, v.z});
         });
         EXPECT_EQ(ta, tb) << s;
-        EXPECT_GT(ta.size(), 8u * 300u);
+        EXPECT_GT(ta.size(), 8u * static_cast<std::size_t>(c.powder.grains) / 2) << s;
+    }
+    return online.followed_online();
+}
+
+}  // namespace
+
+// The crossings found on the engine's own pieces as it hands them over are
+// those of the walk of every path from its anchors after the run: the jets,
+// with many contacts (drift crossings, onsets inside the caustic's planes).
+TEST(Trajectories, UnderDragTheEnginePiecesGiveTheReferenceRowsInTheJets) {
+    const model::Case c = jets_with_contacts(400);
+    const std::int64_t followed = expect_engine_pieces_give_the_reference_rows(c, 50);
+    EXPECT_GT(followed, c.powder.grains * 9 / 10);  // nearly all: the rest (doubtful orders) walked in finish()
+}
+
+// The same in a uniform gas, integrated (Schiller-Naumann) and in closed form
+// (Stokes: the onsets from the exact solution, the pieces from it too).
+TEST(Trajectories, UnderDragTheEnginePiecesGiveTheReferenceRowsInAUniformGas) {
+    for (const char* law : {"schiller_naumann", "stokes"}) {
+        toml::table t;
+        io::apply_override(t, "powder.grains=400");
+        io::apply_override(t, "gas.model=\"uniform\"");
+        io::apply_override(t, std::string("gas.drag=\"") + law + "\"");
+        io::apply_override(t, "gas.velocity_m_s=[0.5, 0.0, 4.0]");
+        io::apply_override(t, "process.carrier_gas_l_min=2");
+        io::apply_override(t, "powder.radius_um=7.5");
+        const model::Case c = io::build_case(t);
+        const std::int64_t followed = expect_engine_pieces_give_the_reference_rows(c, 50);
+        EXPECT_GT(followed, c.powder.grains * 9 / 10) << law;
     }
 }
 
-// The second thread also finds where a first flight ended at a contact's
-// onset (the start of the onset's partial drift): the crossing on that drift
-// is the one finish() alone finds, to the bit.
-TEST(Trajectories, UnderDragTheBackgroundWalkFindsTheOnsetAsFinishDoes) {
+// A flight's end at a contact's onset found on handed-over pieces, as
+// free_position finds it from the anchor: the pieces handed over with a
+// bound well before the end (the walk and the onset's piece wait for the
+// end), one past it, or none past it (the recorder integrates on). The
+// crossing on the onset's partial drift is the reference's to the bit.
+TEST(Trajectories, UnderDragTheOnsetFromHandedOverPiecesIsTheReferences) {
     toml::table t;
     io::apply_override(t, "gas.model=\"uniform\"");
     io::apply_override(t, "gas.velocity_m_s=[0.3, 0.0, 6.0]");
     const model::Case c = io::build_case(t);
+    const auto drag = inflow::ResolvedStream(c).drag;
     const std::vector<double> planes = {4.99955e-3, 5e-3, 5.5e-3};
-    auto feed = [&](TrajectoryRecorder& rec, bool wait) {
+    auto feed = [&](TrajectoryRecorder& rec) {  // no pieces: the paths are walked in finish()
         begin_a_contact(rec, {0.2, 0, 1.0});
-        for (int k = 0; wait && k < 2000 && rec.walked_in_background() < 1; ++k)  // the first flight has ended
-            std::this_thread::sleep_for(std::chrono::milliseconds(1));
         rec.on_contact_motion(0, 1e-6, {1e-7, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
         rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
         rec.on_grain_left(0, 3e-3, {}, {});
         rec.finish();
     };
-    TrajectoryRecorder background(motion::FlightLaw::of(c), 2, planes, inflow::ResolvedStream(c).drag, {5e-3});
-    TrajectoryRecorder at_finish(motion::FlightLaw::of(c), 2, planes, inflow::ResolvedStream(c).drag, {5e-3});
-    background.walk_in_background(true);
-    at_finish.walk_in_background(false);
-    feed(background, true);
-    feed(at_finish, false);
-    EXPECT_EQ(background.walked_in_background(), 1);
-    const auto a = background.first_crossing(0, 4.99955e-3), b = at_finish.first_crossing(0, 4.99955e-3);
-    ASSERT_TRUE(a && b);
-    // On the partial drift from the onset.
-    expect_on_the_drift_ending_at(*a, 4.99955e-3, 1e-6, {1e-7, 0, 4.9996e-3});
-    expect_drift_starts_at_the_dragged_onset(*a, c, {0.2, 0, 1.0}, 1e-6, {1e-7, 0, 4.9996e-3});
-    EXPECT_EQ(a->time_s, b->time_s);
-    EXPECT_EQ(a->position.x, b->position.x);
-    EXPECT_EQ(a->velocity.x, b->velocity.x);
-    std::vector<TrajectoryRecorder::PlanePoints> pa, pb;
-    background.first_crossing_points(planes, pa);
-    at_finish.first_crossing_points(planes, pb);
-    for (std::size_t k = 0; k < planes.size(); ++k) {
-        ASSERT_EQ(pa[k].size(), 1u);
-        ASSERT_EQ(pb[k].size(), 1u);
-        EXPECT_EQ(pa[k][0].x, pb[k][0].x) << planes[k];
+    // The first flight's pieces from its anchor up to (and `extra` past) the onset's, each handed over with
+    // `bound` as the flight's least end; three of the second flight's.
+    auto run = [&](TrajectoryRecorder& rec, int extra, double bound) {
+        rec.on_grain_inserted(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0}, 15e-6);
+        rec.on_free_flight(0, 0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0});
+        motion::DragPiece q = drag->first_piece(0.0, {0, 0, 4.999e-3}, {0.2, 0, 1.0}, 15e-6);
+        for (;;) {
+            rec.on_drag_piece(0, q, bound);
+            if (!(q.t1() < onset_s) && extra-- <= 0) break;
+            q = drag->next_piece(q);
+        }
+        ContactRecord contact;
+        contact.grain_i = 0;
+        contact.grain_j = 1;
+        contact.onset_time_s = onset_s;
+        rec.on_contact_began(contact);
+        rec.on_contact_motion(0, 1e-6, {1e-7, 0, 4.9996e-3}, 2e-6, {2e-6, 0, 5.0006e-3});
+        rec.on_free_flight(0, 2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0});
+        q = drag->first_piece(2e-6, {2e-6, 0, 5.0006e-3}, {1.0, 0, 1.0}, 15e-6);
+        for (int k = 0; k < 3; ++k, q = drag->next_piece(q)) rec.on_drag_piece(0, q, 2e-6);
+        rec.on_grain_left(0, 3e-3, {}, {});
+        rec.finish();
+    };
+    TrajectoryRecorder reference(motion::FlightLaw::of(c), 2, planes, drag, {5e-3});
+    reference.follow_engine_pieces(false);
+    feed(reference);
+    for (const auto& [extra, bound] : {std::pair{0, 0.0}, std::pair{2, 0.0}, std::pair{0, 0.4e-6}}) {
+        TrajectoryRecorder online(motion::FlightLaw::of(c), 2, planes, drag, {5e-3});
+        run(online, extra, bound);
+        EXPECT_EQ(online.followed_online(), 1);
+        const auto a = online.first_crossing(0, 4.99955e-3), b = reference.first_crossing(0, 4.99955e-3);
+        ASSERT_TRUE(a && b);
+        expect_on_the_drift_ending_at(*a, 4.99955e-3, 1e-6, {1e-7, 0, 4.9996e-3});
+        expect_drift_starts_at_the_dragged_onset(*a, c, {0.2, 0, 1.0}, 1e-6, {1e-7, 0, 4.9996e-3});
+        EXPECT_EQ(a->time_s, b->time_s);
+        EXPECT_EQ(a->position.x, b->position.x);
+        EXPECT_EQ(a->velocity.x, b->velocity.x);
+        std::vector<TrajectoryRecorder::PlanePoints> pa, pb;
+        online.first_crossing_points(planes, pa);
+        reference.first_crossing_points(planes, pb);
+        for (std::size_t k = 0; k < planes.size(); ++k) {
+            ASSERT_EQ(pa[k].size(), 1u);
+            ASSERT_EQ(pb[k].size(), 1u);
+            EXPECT_EQ(pa[k][0].x, pb[k][0].x) << planes[k];
+        }
     }
 }

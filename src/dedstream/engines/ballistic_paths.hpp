@@ -44,7 +44,7 @@ public:
         flight_[i] = law_.start(t_anchor, x, v);
     }
     // The grain is gone or in contact: a parabola holds nothing to give back.
-    void release(std::size_t /*i*/) {}
+    void release(std::size_t /*i*/, double /*t*/) {}
 
     Vec3 position(std::size_t i, double t) const { return law_.position(flight_[i], t); }
     Vec3 velocity(std::size_t i, double t) const { return law_.velocity(flight_[i], t); }

@@ -39,9 +39,9 @@ constexpr double queued_event_bytes_per_grain_in_flight = 320.0;  // ~10 predict
 // With gas drag (gas.model other than "none"), measured by bench/gas_cost and
 // `dedstream run` (one core, default case with the jets): the fast engine
 // integrates every free path (112 us of CPU a grain for 10^6 grains), and the
-// recorder walks them once more for the work plane's and the caustic's
-// crossings (the first flights on a second thread while the engine runs, the
-// rest on all cores after it): the whole run of 10^6 grains took 153-216 s
+// recorder walked them once more for the work plane's and the caustic's
+// crossings (now found on the engine's own pieces as it hands them over:
+// docs/notes/2026-12-25-drag-crossings-online.md): the whole run of 10^6 grains took 153-216 s
 // of wall time on 2 cores (196-245 s of CPU; 349 s before that walk was
 // one), between the two here. The reference engine evaluates
 // the gas at every grain-step: 20x its no-gas cost a grain-step with the

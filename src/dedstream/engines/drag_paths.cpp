@@ -8,16 +8,25 @@ namespace dedstream::engines {
 void DragPaths::start(std::size_t i, double t_anchor, const Vec3& x, const Vec3& v, double radius, double t_now,
                       EngineWork& work) {
     motion::DragPiece first = law_->first_piece(t_anchor, x, v, radius);
-    while (first.t1() < t_now) first = law_->next_piece(first);
+    while (first.t1() < t_now) {
+        if (sink_) sink_->on_drag_piece(static_cast<std::int64_t>(i), first, t_now - back_s_);
+        first = law_->next_piece(first);
+    }
     path_[i].plan(*law_, first, t_now, box_, path_pieces, &pool_);
     ++work.path_plans;
     work.pieces += static_cast<std::int64_t>(first.index) + static_cast<std::int64_t>(path_[i].size());
 }
 
 void DragPaths::renew(std::size_t i, EngineWork& work) {
+    if (sink_) hand_over(i, path_[i].size() - 1, path_[i].horizon_s());  // all but the last, which is kept
     path_[i].extend(*law_, box_, path_pieces);
     ++work.path_renewals;
     work.pieces += static_cast<std::int64_t>(path_[i].size()) - 1;  // the first is the one kept
+}
+
+void DragPaths::hand_over(std::size_t i, std::size_t n, double t) const {
+    const motion::DragPath& path = path_[i];
+    for (std::size_t k = 0; k < n; ++k) sink_->on_drag_piece(static_cast<std::int64_t>(i), path.piece(k), t - back_s_);
 }
 
 // The first time after t_now that the held pieces leave `box` (infinity if

@@ -34,14 +34,27 @@ public:
         : law_(std::move(law)), box_(box), path_(grains) {}
     const std::shared_ptr<const motion::DragFlightLaw>& drag_law() const { return law_; }
 
+    // Each path's pieces go to `sink` (Observer::on_drag_piece, grain i) as
+    // they are done with: those start() skips, those renew() drops, those
+    // held at release(). The work plane's crossings are found on them, not on
+    // a second integration. A flight ends at most `back_s` before the time
+    // its pieces are handed over at (a contact found at a step began up to a
+    // step before it).
+    void report_pieces_to(observe::Observer* sink, double back_s) {
+        sink_ = sink;
+        back_s_ = back_s;
+    }
     // Grain i flies freely from the state (x, v) at t_anchor; it is present
     // from t_now on: its pieces from the one covering t_now are planned.
     void start(std::size_t i, double t_anchor, const Vec3& x, const Vec3& v, double radius, double t_now,
                EngineWork& work);
     // At its horizon: the path is integrated further.
     void renew(std::size_t i, EngineWork& work);
-    // The grain is gone or in contact (a new path is planned when it flies freely again).
-    void release(std::size_t i) { path_[i].release(&pool_); }
+    // The grain is gone or in contact at t (a new path is planned when it flies freely again).
+    void release(std::size_t i, double t) {
+        if (sink_) hand_over(i, path_[i].size(), t);
+        path_[i].release(&pool_);
+    }
 
     Vec3 position(std::size_t i, double t) const { return law_->position(path_[i].piece_at(t), t); }
     Vec3 velocity(std::size_t i, double t) const { return law_->velocity(path_[i].piece_at(t), t); }
@@ -88,6 +101,8 @@ public:
     static constexpr int max_relative_stretches = 4;
 
 private:
+    // Pieces [0, n) of grain i's held path to the sink, the flight ending at or after t - back_s_.
+    void hand_over(std::size_t i, std::size_t n, double t) const;
     std::optional<std::int64_t> follow_bounds(std::size_t i, std::size_t j, double t_now, std::int64_t first_step,
                                               double reach, std::int64_t k_exit, double until, double dt,
                                               EngineWork& work) const;
@@ -104,6 +119,8 @@ private:
     motion::DomainBox box_;
     std::vector<motion::DragPath> path_;  // each free grain's path, integrated ahead
     motion::DragPath::Pool pool_;         // the memory of paths of grains gone or in contact
+    observe::Observer* sink_ = nullptr;   // who wants the pieces (none: nobody)
+    double back_s_ = 0.0;
 };
 
 // Whether grains i and j stay apart from t until `until` by their paths'

@@ -80,7 +80,13 @@ public:
           counter_(static_cast<std::size_t>(total_), 0),
           spin_(static_cast<std::size_t>(total_)),
           radius_(static_cast<std::size_t>(total_), 0.0),
-          exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {}
+          exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {
+        // The pieces to the observers that find the work plane's crossings on them. A flight ends at the
+        // latest event for the grain less a step at most (a contact's onset lies within the step it is found
+        // at): two steps of margin.
+        if constexpr (Paths::under_drag)
+            if (observer_.wants_drag_pieces()) paths_.report_pieces_to(&observer_, 2.0 * dt_);
+    }
 
     RunStats run();
 
@@ -267,8 +273,8 @@ void FastRun<Paths>::make_free(std::int64_t g, double t_anchor, const Vec3& x, c
     state_[i] = GrainState::free;
     ++counter_[i];
     const double t_now = step_time(first_step, dt_);
+    observer_.on_free_flight(g, t_anchor, x, v);  // first: the pieces start() hands over belong to this flight
     paths_.start(i, t_anchor, x, v, radius_[i], t_now, stats_.work);
-    observer_.on_free_flight(g, t_anchor, x, v);
     const Vec3 x_now = position(i, t_now);
     predict_exit(g, t_now, first_step);
     if (exit_step_[i] == first_step) return;  // already outside: leaves at once
@@ -442,9 +448,10 @@ void FastRun<Paths>::on_exit(const Event& e) {
     if (case_.contact.enabled) grid_.remove(e.a);
     state_[i] = GrainState::gone;
     ++counter_[i];
-    observer_.on_grain_left(e.a, e.time, position(i, e.time), velocity(i, e.time));
+    const Vec3 x = position(i, e.time), v = velocity(i, e.time);
+    paths_.release(i, e.time);  // first: the flight's pieces before its end
+    observer_.on_grain_left(e.a, e.time, x, v);
     ++stats_.grains_left;
-    paths_.release(i);
 }
 
 template <typename Paths>
@@ -482,7 +489,7 @@ void FastRun<Paths>::join_stepper(std::int64_t g, std::int64_t k) {
     ++counter_[i];
     const Vec3 half_step = paths_.half_step_velocity(i, t, dt_);
     stepper_.add_grain(g, position(i, t), half_step, radius_[i], spin_[i]);
-    paths_.release(i);  // in contact now: a new path is planned when it flies freely again
+    paths_.release(i, t);  // in contact now: a new path is planned when it flies freely again
 }
 
 template <typename Paths>

@@ -6,6 +6,10 @@
 
 #include "dedstream/core/vec3.hpp"
 
+namespace dedstream::motion {
+struct DragPiece;
+}
+
 namespace dedstream::observe {
 
 // One contact between two grains, from the onset of overlap to its end.
@@ -77,6 +81,17 @@ public:
     // Whether this observer uses on_contact_motion: the stepper reports the
     // drifts only if someone does (they cost a few percent of a dense run).
     virtual bool wants_contact_motion() const { return false; }
+    // Under gas drag, a piece of a free flight's path (motion/drag_flight.hpp)
+    // that the engine is done with: its flight's pieces from the anchor on, in
+    // time order, each once, after the flight's on_free_flight (the fast
+    // engine: those it skips at the start, those a renewal drops, those held
+    // when it lets the path go). The flight ends (its next event for this
+    // grain: a contact's onset, a new free flight, the grain leaving) at or
+    // after `flight_ends_after_s`. Pieces may come after the flight has ended.
+    virtual void on_drag_piece(std::int64_t /*grain*/, const motion::DragPiece& /*piece*/,
+                               double /*flight_ends_after_s*/) {}
+    // Whether this observer uses on_drag_piece: the engine reports the pieces only if someone does.
+    virtual bool wants_drag_pieces() const { return false; }
 };
 
 // Fans one event stream out to several observers, in order.
@@ -85,8 +100,10 @@ public:
     void add(Observer& o) {
         observers_.push_back(&o);
         if (o.wants_contact_motion()) motion_observers_.push_back(&o);
+        if (o.wants_drag_pieces()) piece_observers_.push_back(&o);
     }
     bool wants_contact_motion() const override { return !motion_observers_.empty(); }
+    bool wants_drag_pieces() const override { return !piece_observers_.empty(); }
     void on_grain_inserted(std::int64_t g, double t, const Vec3& p, const Vec3& v, double r) override {
         for (auto* o : observers_) o->on_grain_inserted(g, t, p, v, r);
     }
@@ -108,10 +125,14 @@ public:
     void on_contact_motion(std::int64_t g, double t0, const Vec3& x0, double t1, const Vec3& x1) override {
         for (auto* o : motion_observers_) o->on_contact_motion(g, t0, x0, t1, x1);
     }
+    void on_drag_piece(std::int64_t g, const motion::DragPiece& p, double ends_after) override {
+        for (auto* o : piece_observers_) o->on_drag_piece(g, p, ends_after);
+    }
 
 private:
     std::vector<Observer*> observers_;
     std::vector<Observer*> motion_observers_;  // those that want on_contact_motion
+    std::vector<Observer*> piece_observers_;   // those that want on_drag_piece
 };
 
 }  // namespace dedstream::observe

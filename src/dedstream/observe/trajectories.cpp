@@ -1,7 +1,6 @@
 #include "dedstream/observe/trajectories.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -28,7 +27,7 @@ TrajectoryRecorder::TrajectoryRecorder(const motion::FlightLaw& law, std::int64_
       onset_time_(static_cast<std::size_t>(grains), 0.0),
       onsets_(static_cast<std::size_t>(grains)),
       next_plane_(static_cast<std::size_t>(grains), 0),
-      onset_deferred_(static_cast<std::size_t>(grains), 0) {
+      onset_known_(static_cast<std::size_t>(grains), 0) {
     std::sort(planes_.begin(), planes_.end());
     planes_.erase(std::unique(planes_.begin(), planes_.end()), planes_.end());
     full_index_.assign(planes_.size(), no_index);
@@ -36,7 +35,13 @@ TrajectoryRecorder::TrajectoryRecorder(const motion::FlightLaw& law, std::int64_
     for (std::size_t k = 0; k < planes_.size(); ++k)
         if (std::find(full_planes_m.begin(), full_planes_m.end(), planes_[k]) != full_planes_m.end())
             full_index_[k] = rows++;
-    background_ = drag_ != nullptr && parallel_threads() > 1 && grains >= parallel_min_items();  // as parallel_for
+    if (drag_) {
+        online_.assign(static_cast<std::size_t>(grains), Online::untried);
+        walk_.assign(static_cast<std::size_t>(grains), Walk::done);
+        next_kept_.assign(static_cast<std::size_t>(grains), 0);
+        open_flight_.assign(static_cast<std::size_t>(grains), -1);
+    }
+    follow_engine_pieces(true);
     // Room for two free flights a grain (one without contacts, a few with):
     // the list then grows once or never, where doubling from empty copied it
     // ~20 times and page-faulted each new copy in (reserved pages cost nothing
@@ -50,20 +55,16 @@ void TrajectoryRecorder::on_grain_inserted(std::int64_t grain, double time_s, co
     radius_m_[static_cast<std::size_t>(grain)] = radius_m;
 }
 
-TrajectoryRecorder::~TrajectoryRecorder() { stop_background_walk(); }
+TrajectoryRecorder::~TrajectoryRecorder() = default;
 
 void TrajectoryRecorder::on_free_flight(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) {
     const auto g = static_cast<std::size_t>(grain);
     close_free_flight(grain, time_s);
-    if (background_ && last_[g] < 0) {  // its first free flight
-        if (!walker_.joinable()) start_background_walk();
-        first_flight_[g] = {time_s, never, position, velocity, false};
-        first_open_[g] = 1;
-    }
     onset_pending_[g] = 0;
     last_[g] = static_cast<std::int32_t>(pieces_.size());
     pieces_.push_back({time_s, never, position, velocity, grain, std::numeric_limits<double>::quiet_NaN()});
     open_[g] = 1;
+    if (online_wanted_) begin_online_flight(g, position);
 }
 
 void TrajectoryRecorder::close_free_flight(std::int64_t grain, double t, bool by_onset) {
@@ -71,41 +72,7 @@ void TrajectoryRecorder::close_free_flight(std::int64_t grain, double t, bool by
     if (!open_[g]) return;
     pieces_[static_cast<std::size_t>(last_[g])].t1 = t;
     open_[g] = 0;
-    if (background_ && first_open_[g]) {  // hand the ended first flight to the second thread
-        first_open_[g] = 0;
-        first_flight_[g].t1 = t;
-        first_flight_[g].ended_by_onset = by_onset;
-        first_state_[g].store(ended, std::memory_order_release);
-    }
-}
-
-void TrajectoryRecorder::start_background_walk() {
-    const std::size_t grains = last_.size();
-    first_flight_.resize(grains);
-    first_state_ = std::make_unique<std::atomic<std::uint8_t>[]>(grains);
-    for (std::size_t g = 0; g < grains; ++g) first_state_[g].store(flying, std::memory_order_relaxed);
-    first_open_.assign(grains, 0);
-    first_next_.assign(grains, 0);
-    first_end_.assign(grains, Vec3{});
-    allocate_kept();
-    walker_ = std::thread([this, grains] {
-        try {
-            for (std::size_t g = 0; g < grains; ++g) {
-                while (first_state_[g].load(std::memory_order_acquire) == flying) {
-                    if (stop_walker_.load()) return;
-                    std::this_thread::sleep_for(std::chrono::microseconds(200));
-                }
-                walk_first_flight(g);
-            }
-        } catch (...) {
-            // Left to finish(), which walks the grains not walked here (and meets the error itself).
-        }
-    });
-}
-
-void TrajectoryRecorder::stop_background_walk() {
-    stop_walker_.store(true);
-    if (walker_.joinable()) walker_.join();
+    if (drag_) onset_known_[g] = open_flight_[g] >= 0 && end_online_flight(g, t, by_onset) && by_onset;
 }
 
 void TrajectoryRecorder::on_contact_began(const ContactRecord& c) {
@@ -115,6 +82,7 @@ void TrajectoryRecorder::on_contact_began(const ContactRecord& c) {
             // The free flight ends at the onset; the drift from here to the
             // first overlapping step is checked with the first reported drift
             // (under drag in finish(), where the onset's position is found).
+            // (Under drag: from the engine's pieces if they were followed, else in finish().)
             const Piece& p = pieces_[static_cast<std::size_t>(last_[g])];
             if (!drag_) onset_position_[g] = free_position(p, c.onset_time_s - p.t0);
             onset_time_[g] = c.onset_time_s;
@@ -138,7 +106,7 @@ void TrajectoryRecorder::on_contact_motion(std::int64_t grain, double t0_s, cons
 // The drift from a contact's onset (where the free flight ended) to (t1, x1).
 void TrajectoryRecorder::onset_drift(std::int64_t grain, double t1, const Vec3& x1) {
     const auto g = static_cast<std::size_t>(grain);
-    if (!drag_) {
+    if (!drag_ || onset_known_[g]) {
         check_drift(grain, onset_time_[g], onset_position_[g], t1, x1);
         return;
     }
@@ -153,11 +121,7 @@ void TrajectoryRecorder::resolve_deferred_onsets() {
     parallel_for(static_cast<std::int64_t>(onset.size()), [&](std::int64_t k) {
         const DeferredOnsetDrift& d = deferred_onsets_[static_cast<std::size_t>(k)];
         const Piece& p = pieces_[d.piece];
-        const auto g = static_cast<std::size_t>(d.grain);
-        const bool first_walked = first_state_ && first_state_[g].load(std::memory_order_acquire) == walked &&
-                                  first_flight_[g].ended_by_onset && first_flight_[g].t0 == p.t0 &&
-                                  first_flight_[g].t1 == d.onset_time_s;
-        onset[static_cast<std::size_t>(k)] = first_walked ? first_end_[g] : free_position(p, d.onset_time_s - p.t0);
+        onset[static_cast<std::size_t>(k)] = free_position(p, d.onset_time_s - p.t0);
     });
     for (std::size_t k = 0; k < onset.size(); ++k) {
         const DeferredOnsetDrift& d = deferred_onsets_[k];
@@ -191,12 +155,13 @@ void TrajectoryRecorder::check_drift(std::int64_t grain, double t0, const Vec3& 
         const Vec3 x = x0 + (x1 - x0) * u;
         drift_crossings_.push_back({grain, static_cast<std::size_t>(it - planes_.begin()), t, x, (x1 - x0) / (t1 - t0),
                                     contacts_before(grain, t)});
+        if (!kept_ && !online_.empty())
+            take_drift_crossing(static_cast<std::size_t>(grain), drift_crossings_.back(), t1);
     }
 }
 
 void TrajectoryRecorder::finish() {
-    stop_background_walk();     // what it has not walked is walked below
-    resolve_deferred_onsets();  // while pieces_ is in recording order
+    resolve_deferred_onsets();  // while pieces_ is in recording order (the grains not followed online)
     // Each grain's pieces together, in time order (they were appended in
     // time order, so a stable sort by grain keeps it).
     std::stable_sort(pieces_.begin(), pieces_.end(), [](const Piece& a, const Piece& b) { return a.grain < b.grain; });
@@ -234,16 +199,24 @@ void TrajectoryRecorder::finish() {
 // Under drag a search of the crossings integrates every path again, and a
 // run's report searches the stand-offs and the caustic's 80 planes (seven
 // walks at 10^6 grains, twice the engine's time): one walk of each grain's
-// path finds them all, on all cores.
+// path finds them all, on all cores. The grains followed on the engine's
+// pieces while it ran have theirs already; only the others are walked here.
 void TrajectoryRecorder::keep_first_crossings() {
     allocate_kept();
-    parallel_for(static_cast<std::int64_t>(last_.size()),
-                 [&](std::int64_t g) { keep_first_crossings_of(static_cast<std::size_t>(g)); });
+    const auto grains = static_cast<std::int64_t>(last_.size());
+    parallel_for(grains, [&](std::int64_t g) {
+        const auto gr = static_cast<std::size_t>(g);
+        if (followed(gr)) return;
+        clear_kept_rows(gr);  // what was kept while following it, before it was left to this walk
+        keep_first_crossings_of(gr);
+    });
+    followed_online_ = 0;
+    for (std::size_t g = 0; g < last_.size(); ++g) followed_online_ += followed(g) ? 1 : 0;
     kept_ = true;
 }
 
-// The kept tables, every row empty (NaN): before the run when the second
-// thread fills them as it goes, else in finish().
+// The kept tables, every row empty (NaN): before the run when the grains are
+// followed on the engine's pieces, else in finish().
 void TrajectoryRecorder::allocate_kept() {
     if (!kept_points_.empty() || planes_.empty()) return;
     const std::size_t grains = last_.size();
@@ -264,50 +237,174 @@ void TrajectoryRecorder::clear_kept_rows(std::size_t gr) {
     }
 }
 
-// The first flight's part of keep_first_crossings_of, and its end position
-// as free_position finds it (advance: the first piece reaching the end), in
-// one integration: both walk the same pieces from the same anchor.
-void TrajectoryRecorder::walk_first_flight(std::size_t gr) {
-    const FirstFlight& f = first_flight_[gr];
-    if (planes_.empty() || planes_.front() <= f.x0.z) return;  // a plane at or above the start: finish() does it
-    const std::size_t grains = last_.size();
-    const double r = radius_m_[gr];
-    const double max_tau = f.t1 - f.t0;
-    const double tau_end = f.t1 - f.t0, until = f.t0 + tau_end;  // as free_position(p, t1 - t0) and advance
-    bool end_found = !f.ended_by_onset;
-    if (f.ended_by_onset && drag_->closed_form()) {
-        first_end_[gr] = drag_->stokes_uniform(f.x0, f.v0, r, tau_end).position;
-        end_found = true;
+bool TrajectoryRecorder::walk_piece(std::size_t gr, const motion::DragPiece& q, double t0, double max_tau,
+                                    std::size_t& next) {
+    for (; next < planes_.size(); ++next) {
+        const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
+        if (!(tau < never)) break;
+        const double at = q.t0 + tau;
+        if (at - t0 > max_tau) return false;  // beyond the flight's end
+        keep(gr, next, t0 + (at - t0), drag_->position(q, at), kept_in_full(next) ? drag_->velocity(q, at) : Vec3{});
     }
-    std::size_t next = 0;
-    bool planes_open = true;
-    motion::DragPiece q = drag_->first_piece(f.t0, f.x0, f.v0, r);
-    for (;;) {
-        for (; planes_open && next < planes_.size(); ++next) {
-            const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
-            if (!(tau < never)) break;
-            const double at = q.t0 + tau;
-            if (at - f.t0 > max_tau) {  // beyond the flight's end
-                planes_open = false;
-                break;
+    return next < planes_.size() && q.t1() - t0 < max_tau;
+}
+
+// walk_piece's tests against a length the flight has at least (sure_tau <=
+// max_tau, so that what passes against it passes against max_tau: rounding
+// keeps the order of differences from one t0): a crossing or a piece end
+// beyond it is left to the flight's end.
+TrajectoryRecorder::PieceWalk TrajectoryRecorder::walk_piece_before(std::size_t gr, const motion::DragPiece& q,
+                                                                    double t0, double sure_tau, std::size_t& next) {
+    for (; next < planes_.size(); ++next) {
+        const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
+        if (!(tau < never)) break;
+        const double at = q.t0 + tau;
+        if (at - t0 > sure_tau) return PieceWalk::unsure_crossing;  // walked again from `next` at the end
+        keep(gr, next, t0 + (at - t0), drag_->position(q, at), kept_in_full(next) ? drag_->velocity(q, at) : Vec3{});
+    }
+    if (!(next < planes_.size())) return PieceWalk::ends;
+    return q.t1() - t0 < sure_tau ? PieceWalk::goes_on : PieceWalk::unsure_end;
+}
+
+// A free flight begins: followed on the engine's pieces if the grain's path
+// so far was (its first: unless a plane lies at or above its start, which
+// keep_first_crossings_of takes one at a time).
+void TrajectoryRecorder::begin_online_flight(std::size_t gr, const Vec3& x0) {
+    if (online_[gr] == Online::off) return;
+    if (online_[gr] == Online::untried) {
+        if (planes_.front() <= x0.z) {
+            online_[gr] = Online::off;
+            return;
+        }
+        allocate_kept();
+        online_[gr] = Online::on;
+    }
+    walk_[gr] = next_kept_[gr] < planes_.size() ? Walk::walking : Walk::done;
+    if (free_flights_.empty()) {
+        free_flights_.push_back(static_cast<std::int32_t>(open_flights_.size()));
+        open_flights_.emplace_back();
+    }
+    open_flight_[gr] = free_flights_.back();
+    free_flights_.pop_back();
+    OpenFlight& f = open_flights_[static_cast<std::size_t>(open_flight_[gr])];
+    f.tail.clear();
+    f.walk_from = 0;
+    f.pieces = 0;
+    f.spare_back = false;
+}
+
+void TrajectoryRecorder::stop_following(std::size_t gr) {
+    online_[gr] = Online::off;
+    if (open_flight_[gr] < 0) return;
+    free_flights_.push_back(open_flight_[gr]);
+    open_flight_[gr] = -1;
+}
+
+// The engine's next piece of the grain's open flight: walked through the
+// planes as far as the flight's known length allows; kept if it may matter
+// at the flight's end (see OpenFlight::tail).
+void TrajectoryRecorder::on_drag_piece(std::int64_t grain, const motion::DragPiece& q, double flight_ends_after_s) {
+    const auto gr = static_cast<std::size_t>(grain);
+    if (online_[gr] != Online::on) return;
+    const Piece& p = pieces_[static_cast<std::size_t>(last_[gr])];
+    const bool in_order = open_flight_[gr] >= 0 &&
+                          q.index == open_flights_[static_cast<std::size_t>(open_flight_[gr])].pieces &&
+                          (q.index > 0 || q.t0 == p.t0);
+    if (!in_order) {  // not the open flight's next piece: this grain is walked in finish()
+        stop_following(gr);
+        return;
+    }
+    OpenFlight& f = open_flights_[static_cast<std::size_t>(open_flight_[gr])];
+    ++f.pieces;
+    if (f.spare_back) f.tail.pop_back();
+    const double t0 = p.t0, sure_tau = flight_ends_after_s - t0;
+    bool needed = walk_[gr] == Walk::deferred || walk_[gr] == Walk::check_pending;
+    if (walk_[gr] == Walk::walking) {
+        std::size_t next = next_kept_[gr];
+        const PieceWalk w = walk_piece_before(gr, q, t0, sure_tau, next);
+        next_kept_[gr] = static_cast<std::uint32_t>(next);
+        if (w == PieceWalk::ends) {
+            walk_[gr] = Walk::done;
+        } else if (w == PieceWalk::unsure_crossing) {
+            walk_[gr] = Walk::deferred;
+            f.walk_from = f.tail.size();
+            needed = true;
+        } else if (w == PieceWalk::unsure_end) {
+            walk_[gr] = Walk::check_pending;
+            f.check_t1 = q.t1();
+            f.walk_from = f.tail.size() + 1;
+            needed = true;
+        }
+    }
+    // The onset's piece (advance's: the first reaching t0 + tau) cannot be one ending before t0 + sure_tau.
+    if (!drag_->closed_form() && !(q.t1() < t0 + sure_tau)) needed = true;
+    f.tail.push_back(q);
+    f.spare_back = !needed;
+}
+
+// The open flight ends at t1: its walk is finished on the kept pieces (and,
+// if it goes on past them, on the path's next ones, as the walk from the
+// anchor would integrate them), and at a contact's onset the end's position
+// found as free_position finds it. False if the flight could not be followed.
+bool TrajectoryRecorder::end_online_flight(std::size_t gr, double t1, bool by_onset) {
+    OpenFlight& f = open_flights_[static_cast<std::size_t>(open_flight_[gr])];
+    if (f.pieces == 0) {  // the engine handed over none: walked in finish()
+        stop_following(gr);
+        return false;
+    }
+    const Piece& p = pieces_[static_cast<std::size_t>(last_[gr])];
+    const double t0 = p.t0, max_tau = t1 - t0;
+    std::size_t next = next_kept_[gr];
+    if (walk_[gr] == Walk::check_pending) walk_[gr] = f.check_t1 - t0 < max_tau ? Walk::deferred : Walk::done;
+    bool goes_on = walk_[gr] == Walk::walking;
+    if (walk_[gr] == Walk::deferred) {
+        goes_on = true;
+        for (std::size_t k = f.walk_from; goes_on && k < f.tail.size(); ++k)
+            goes_on = walk_piece(gr, f.tail[k], t0, max_tau, next);
+    }
+    if (goes_on) {
+        motion::DragPiece q = drag_->next_piece(f.tail.back());
+        while (walk_piece(gr, q, t0, max_tau, next)) q = drag_->next_piece(q);
+    }
+    next_kept_[gr] = static_cast<std::uint32_t>(next);
+    if (by_onset) {
+        if (drag_->closed_form()) {
+            onset_position_[gr] = free_position(p, t1 - t0);
+        } else {
+            const double until = t0 + max_tau;  // as advance(t0, ..., tau = t1 - t0)
+            auto q = std::find_if(f.tail.begin(), f.tail.end(),
+                                  [&](const motion::DragPiece& d) { return !(d.t1() < until); });
+            motion::DragPiece beyond;
+            if (q == f.tail.end()) {
+                beyond = drag_->next_piece(f.tail.back());
+                while (beyond.t1() < until) beyond = drag_->next_piece(beyond);
             }
-            const Vec3 x = drag_->position(q, at);
-            if (kept_in_full(next))
-                kept_full_[full_index_[next] * grains + gr] = {f.t0 + (at - f.t0), x, drag_->velocity(q, at)};
-            else
-                kept_points_[next * grains + gr] = {static_cast<float>(x.x), static_cast<float>(x.y)};
+            onset_position_[gr] = drag_->position(q == f.tail.end() ? beyond : *q, until);
         }
-        if (!(next < planes_.size() && q.t1() - f.t0 < max_tau)) planes_open = false;
-        if (!end_found && !(q.t1() < until)) {
-            first_end_[gr] = drag_->position(q, until);
-            end_found = true;
-        }
-        if (!planes_open && end_found) break;
-        q = drag_->next_piece(q);
     }
-    first_next_[gr] = static_cast<std::uint32_t>(next);
-    first_state_[gr].store(walked, std::memory_order_release);
-    walked_in_background_.fetch_add(1, std::memory_order_relaxed);
+    free_flights_.push_back(open_flight_[gr]);
+    open_flight_[gr] = -1;
+    return true;
+}
+
+// A crossing on a contact's drift, of a grain followed: between free flights
+// (the walk from the anchors takes them there, in time order). One while a
+// flight is open (at a wall), or whose order against the flights' starts is
+// in doubt, leaves the grain to finish().
+void TrajectoryRecorder::take_drift_crossing(std::size_t gr, const DriftCrossing& c, double drift_end_s) {
+    if (online_[gr] != Online::on) {
+        online_[gr] = Online::off;
+        return;
+    }
+    const bool between_flights =
+        !open_[gr] && c.time_s <= drift_end_s && c.time_s > pieces_[static_cast<std::size_t>(last_[gr])].t0;
+    if (!between_flights) {
+        stop_following(gr);
+        return;
+    }
+    std::size_t next = next_kept_[gr];
+    if (next < planes_.size() && c.plane == next) keep(gr, next++, c.time_s, c.position, c.velocity);
+    next_kept_[gr] = static_cast<std::uint32_t>(next);
 }
 
 double TrajectoryRecorder::first_free_crossing(std::size_t gr, double s, motion::FlightState& state) const {
@@ -342,60 +439,32 @@ bool TrajectoryRecorder::first_crossing_with_state(std::size_t gr, std::size_t p
 
 // As first_points_along_path, for every watched plane, with the times and
 // velocities for_each_first_crossing gives (the same pieces, roots and
-// sums, so the same numbers to the bit).
+// sums, so the same numbers to the bit). The reference for the walk on the
+// engine's pieces (on_drag_piece), which keeps the same rows.
 void TrajectoryRecorder::keep_first_crossings_of(std::size_t gr) {
-    const std::size_t grains = last_.size();
     const std::size_t* drifts = drift_by_grain_.data() + drift_begin_[gr];
     const std::size_t drift_count = drift_begin_[gr + 1] - drift_begin_[gr];
-    auto record = [&](std::size_t k, double t, const Vec3& x, const Vec3& v) {
-        if (kept_in_full(k))
-            kept_full_[full_index_[k] * grains + gr] = {t, x, v};
-        else
-            kept_points_[k * grains + gr] = {static_cast<float>(x.x), static_cast<float>(x.y)};
-    };
     // Planes at or above the start (rare: a plane through an outlet disc), or
     // a grain that never flew free: one plane at a time.
     const double z_start = begin_[gr] < begin_[gr + 1] ? pieces_[begin_[gr]].x0.z : never;
     std::size_t next = 0;
     KeptCrossing c{};
     for (; next < planes_.size() && planes_[next] <= z_start; ++next)
-        if (first_crossing_with_state(gr, next, drifts, drift_count, c)) record(next, c.time_s, c.position, c.velocity);
+        if (first_crossing_with_state(gr, next, drifts, drift_count, c))
+            keep(gr, next, c.time_s, c.position, c.velocity);
     std::size_t d = 0;
     auto drifts_until = [&](double t) {  // drift crossings at or before t, in time order
         for (; d < drift_count && drift_crossings_[drifts[d]].time_s <= t; ++d) {
             const DriftCrossing& dc = drift_crossings_[drifts[d]];
-            if (next < planes_.size() && dc.plane == next) record(next++, dc.time_s, dc.position, dc.velocity);
+            if (next < planes_.size() && dc.plane == next) keep(gr, next++, dc.time_s, dc.position, dc.velocity);
         }
     };
-    std::size_t first = begin_[gr];
-    // The second thread walked the first flight: its rows are in place, unless
-    // a drift crossing came first (none can, but then the walk is redone whole).
-    if (first_state_ && first_state_[gr].load(std::memory_order_acquire) == walked) {
-        const bool same_flight = first < begin_[gr + 1] && pieces_[first].t0 == first_flight_[gr].t0 &&
-                                 pieces_[first].t1 == first_flight_[gr].t1;
-        const bool drift_before = drift_count > 0 && drift_crossings_[drifts[0]].time_s <= first_flight_[gr].t0;
-        if (next == 0 && same_flight && !drift_before) {
-            next = first_next_[gr];
-            ++first;
-        } else {
-            clear_kept_rows(gr);
-        }
-    }
-    for (std::size_t k = first; k < begin_[gr + 1] && next < planes_.size(); ++k) {
+    for (std::size_t k = begin_[gr]; k < begin_[gr + 1] && next < planes_.size(); ++k) {
         const Piece& p = pieces_[k];
         drifts_until(p.t0);
         const double max_tau = p.t1 - p.t0;
-        drag_->walk(p.t0, p.x0, p.v0, radius_m_[gr], [&](const motion::DragPiece& q) {
-            for (; next < planes_.size(); ++next) {
-                const double tau = drag_->time_to_plane_down(q, q.t0, planes_[next]);
-                if (!(tau < never)) break;
-                const double at = q.t0 + tau;
-                if (at - p.t0 > max_tau) return false;  // beyond the flight's end
-                record(next, p.t0 + (at - p.t0), drag_->position(q, at),
-                       kept_in_full(next) ? drag_->velocity(q, at) : Vec3{});
-            }
-            return next < planes_.size() && q.t1() - p.t0 < max_tau;
-        });
+        drag_->walk(p.t0, p.x0, p.v0, radius_m_[gr],
+                    [&](const motion::DragPiece& q) { return walk_piece(gr, q, p.t0, max_tau, next); });
     }
     drifts_until(never);
 }

@@ -12,13 +12,11 @@
 // of the free flights afterwards. Memory: one 64-byte piece per free flight
 // (1 + 1 per contact per grain), a few bytes per contact.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "dedstream/core/vec3.hpp"
@@ -54,13 +52,16 @@ public:
     ~TrajectoryRecorder() override;
     TrajectoryRecorder(const TrajectoryRecorder&) = delete;
     TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
-    // Under drag, with more than one thread (core/parallel.hpp) a second
-    // thread walks each grain's first free flight as soon as it ends, while
-    // the engine runs; finish() walks only what is left. Off: all in
-    // finish(). The same numbers either way (tests).
-    void walk_in_background(bool on) { background_ = on && drag_ != nullptr; }
-    // Grains whose first flight the second thread walked (tests, benchmarks).
-    std::int64_t walked_in_background() const { return walked_in_background_.load(); }
+    // Under drag the watched planes' crossings are found on the engine's own
+    // pieces as it hands them over (on_drag_piece), flight by flight while it
+    // runs, so that no path is integrated twice; finish() walks the paths of
+    // the grains it could not follow so (the reference engine, which has no
+    // pieces; a plane at or above a grain's start; a crossing on a drift
+    // while a free flight is open, at a wall). Off: all in finish(). The same
+    // numbers either way (tests). Set before the recorder joins an ObserverList.
+    void follow_engine_pieces(bool on) { online_wanted_ = on && drag_ != nullptr && !planes_.empty(); }
+    // Grains whose crossings were all found on the engine's pieces (after finish(): tests, benchmarks).
+    std::int64_t followed_online() const { return followed_online_; }
     // Whether a search of a plane's crossings integrates the paths again
     // (gas drag, until finish() has kept the watched planes' crossings; a
     // plane not watched always is).
@@ -72,6 +73,8 @@ public:
     void on_contact_began(const ContactRecord& c) override;
     void on_contact_motion(std::int64_t grain, double t0_s, const Vec3& x0, double t1_s, const Vec3& x1) override;
     bool wants_contact_motion() const override { return true; }
+    void on_drag_piece(std::int64_t grain, const motion::DragPiece& piece, double flight_ends_after_s) override;
+    bool wants_drag_pieces() const override { return online_wanted_; }
     void on_grain_left(std::int64_t grain, double time_s, const Vec3& position, const Vec3& velocity) override;
 
     std::int64_t grains() const { return static_cast<std::int64_t>(entry_time_s_.size()); }
@@ -181,21 +184,50 @@ private:
     };
     void keep_first_crossings();
     void keep_first_crossings_of(std::size_t grain);
-    // The second thread: each grain's first free flight in the order of
-    // grains, once the engine has ended it (first_state_ 1), walked through
-    // the watched planes (as keep_first_crossings_of does the first flight)
-    // and to its end if a contact's onset ended it (as free_position).
-    struct FirstFlight {
-        double t0, t1;
-        Vec3 x0, v0;
-        bool ended_by_onset;
-    };
-    enum FirstFlightState : std::uint8_t { flying = 0, ended = 1, walked = 2 };
     void allocate_kept();
-    void start_background_walk();
-    void stop_background_walk();
-    void walk_first_flight(std::size_t grain);
     void clear_kept_rows(std::size_t grain);
+    // A watched plane's first crossing into the kept tables.
+    void keep(std::size_t grain, std::size_t plane, double time_s, const Vec3& position, const Vec3& velocity) {
+        const std::size_t grains = last_.size();
+        if (kept_in_full(plane))
+            kept_full_[full_index_[plane] * grains + grain] = {time_s, position, velocity};
+        else
+            kept_points_[plane * grains + grain] = {static_cast<float>(position.x), static_cast<float>(position.y)};
+    }
+    // One piece q of a free flight anchored at t0 through the planes from
+    // `next` on, keeping their crossings: whether the walk goes on to the
+    // next piece (keep_first_crossings_of's walk, max_tau the flight's length).
+    bool walk_piece(std::size_t grain, const motion::DragPiece& q, double t0, double max_tau, std::size_t& next);
+    // The same while the flight's length is known only to be at least
+    // sure_tau: what is certain is kept, the rest waits for the flight's end.
+    enum class PieceWalk : std::uint8_t { goes_on, ends, unsure_crossing, unsure_end };
+    PieceWalk walk_piece_before(std::size_t grain, const motion::DragPiece& q, double t0, double sure_tau,
+                                std::size_t& next);
+
+    // ---- following the engine's pieces (on_drag_piece) ----
+    enum class Online : std::uint8_t { untried, on, off };  // per grain: followed, or left to finish()
+    // The open flight's walk: going on piece by piece, waiting for the
+    // flight's end from a piece on (deferred) or to know whether it goes on
+    // past a walked piece (check_pending), or over.
+    enum class Walk : std::uint8_t { walking, deferred, check_pending, done };
+    struct OpenFlight {
+        // The pieces that may matter at the flight's end: from one the walk
+        // was unsure of on, the candidates for the onset's piece, and the
+        // last one handed over (to go on from; `spare_back` if only for that).
+        std::vector<motion::DragPiece> tail;
+        std::size_t walk_from = 0;  // deferred: tail[walk_from...] are still to walk
+        double check_t1 = 0.0;      // check_pending: the end of the piece that decides
+        std::uint32_t pieces = 0;   // handed over so far
+        bool spare_back = false;
+    };
+    void begin_online_flight(std::size_t grain, const Vec3& x0);
+    bool end_online_flight(std::size_t grain, double t1, bool by_onset);
+    void take_drift_crossing(std::size_t grain, const DriftCrossing& c, double drift_end_s);
+    void stop_following(std::size_t grain);
+    // Whether all of the grain's crossings were kept on the engine's pieces (its flights all ended).
+    bool followed(std::size_t grain) const {
+        return !online_.empty() && online_[grain] == Online::on && open_flight_[grain] < 0;
+    }
     // A watched plane's first crossing of one grain as for_each_first_crossing finds it: the first
     // free flight that crosses, or an earlier drift crossing (drifts: the grain's, in time order).
     bool first_crossing_with_state(std::size_t grain, std::size_t plane, const std::size_t* drifts,
@@ -221,20 +253,19 @@ private:
     std::vector<std::size_t> drift_by_grain_;  // after finish(): drift_crossings_ indices by grain, then time
     std::vector<std::size_t> drift_begin_;  // after finish(): grain g's are drift_by_grain_[drift_begin_[g], [g + 1])
     std::vector<DeferredOnsetDrift> deferred_onsets_;
-    std::vector<std::uint8_t> onset_deferred_;  // per grain: its onset drift waits for finish()
-    std::vector<std::size_t> full_index_;       // per watched plane: its row in kept_full_, or no_index
-    bool kept_ = false;                         // finish() kept the watched planes' crossings (drag only)
-    std::vector<KeptCrossing> kept_full_;       // [row * grains + grain]
-    std::vector<KeptPoint> kept_points_;        // [plane * grains + grain], planes not kept in full
-    bool background_ = false;
-    std::vector<FirstFlight> first_flight_;                     // per grain (background walk only)
-    std::unique_ptr<std::atomic<std::uint8_t>[]> first_state_;  // per grain: FirstFlightState
-    std::vector<std::uint8_t> first_open_;                      // per grain: its open free flight is its first
-    std::vector<std::uint32_t> first_next_;                     // per walked grain: planes its first flight crossed
-    std::vector<Vec3> first_end_;                               // per walked grain ended by an onset: where
-    std::thread walker_;
-    std::atomic<bool> stop_walker_{false};
-    std::atomic<std::int64_t> walked_in_background_{0};
+    std::vector<std::uint8_t> onset_known_;  // per grain: onset_position_ holds its last onset (drag)
+    std::vector<std::size_t> full_index_;    // per watched plane: its row in kept_full_, or no_index
+    bool kept_ = false;                      // finish() kept the watched planes' crossings (drag only)
+    std::vector<KeptCrossing> kept_full_;    // [row * grains + grain]
+    std::vector<KeptPoint> kept_points_;     // [plane * grains + grain], planes not kept in full
+    bool online_wanted_ = false;
+    std::vector<Online> online_;             // per grain
+    std::vector<Walk> walk_;                 // per grain: its open flight's walk
+    std::vector<std::uint32_t> next_kept_;   // per grain followed: the watched planes crossed so far
+    std::vector<std::int32_t> open_flight_;  // per grain: its OpenFlight while one is open, else -1
+    std::vector<OpenFlight> open_flights_;   // reused: as many as grains in flight at once
+    std::vector<std::int32_t> free_flights_;
+    std::int64_t followed_online_ = 0;
 };
 
 template <typename F>
