@@ -41,8 +41,9 @@ public:
     // `planes_m`: the planes to watch on contact drifts (any order).
     // With gas drag (`drag` set) free flights are walked piece by piece from
     // their anchor states (motion/drag_flight.hpp), the engine's own path,
-    // and finish() keeps every watched plane's first crossings from one walk
-    // of each grain's path (on all cores: core/parallel.hpp): those of
+    // and every watched plane's first crossings are kept from one walk of
+    // each grain's path (on the engine's pieces as it runs, see
+    // follow_engine_pieces; else in finish(), on all cores: core/parallel.hpp): those of
     // `full_planes_m` (watched too: the stand-offs) in full, the others' as
     // points in single precision (within 2^-24 of the coordinate, 1.2e-10 m
     // at 2 mm off the axis: below the path's own error, 1e-9 m a flight).
