@@ -638,10 +638,17 @@ TEST(Trajectories, UnderDragTheOnsetFromHandedOverPiecesIsTheReferences) {
     TrajectoryRecorder reference(motion::FlightLaw::of(c), 2, planes, drag, {5e-3});
     reference.follow_engine_pieces(false);
     feed(reference);
-    for (const auto& [extra, bound] : {std::pair{0, 0.0}, std::pair{2, 0.0}, std::pair{0, 0.4e-6}}) {
+    // The last: an end promised after the onset (an engine breaking its promise): the grain is walked in
+    // finish() after all, with the same rows.
+    const struct {
+        int extra;
+        double bound;
+        std::int64_t followed;
+    } feeds[] = {{0, 0.0, 1}, {2, 0.0, 1}, {0, 0.4e-6, 1}, {2, 3e-6, 0}};
+    for (const auto& [extra, bound, followed] : feeds) {
         TrajectoryRecorder online(motion::FlightLaw::of(c), 2, planes, drag, {5e-3});
         run(online, extra, bound);
-        EXPECT_EQ(online.followed_online(), 1);
+        EXPECT_EQ(online.followed_online(), followed) << bound;
         const auto a = online.first_crossing(0, 4.99955e-3), b = reference.first_crossing(0, 4.99955e-3);
         ASSERT_TRUE(a && b);
         expect_on_the_drift_ending_at(*a, 4.99955e-3, 1e-6, {1e-7, 0, 4.9996e-3});
