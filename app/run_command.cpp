@@ -146,7 +146,16 @@ void print_substrate(const RunResult& r) {
         fmt::print("    contacts of rebounded grains: 0\n");
 }
 
-// The camera's view: the stream's width at 14 % of each row's peak optical depth, at the stand-offs.
+// " ± SE" of the width at z when the image measured one in z's row (a caustic plane's), else nothing.
+std::string width_error(const observe::CameraImage& image, double z_m) {
+    for (const auto& w : image.width14)
+        if (image.row_nearest(w.z_m) == image.row_nearest(z_m) && std::isfinite(w.width_se_m))
+            return fmt::format(" ± {:.3f}", w.width_se_m / units::mm);
+    return "";
+}
+
+// The camera's view: the stream's width at 14 % of each row's peak optical depth (± its jackknife standard
+// error), at the stand-offs.
 void print_camera(const RunResult& r) {
     if (!r.camera) return;
     const observe::CameraImage& image = *r.camera;
@@ -154,7 +163,8 @@ void print_camera(const RunResult& r) {
     for (double s : r.case_.domain.standoffs_m) {
         const double w = image.width14_m(s);  // NaN: no grain's shadow in that row (e.g. below a work piece)
         widths += fmt::format("{}{} at {} mm", widths.empty() ? "" : ", ",
-                              std::isfinite(w) ? fmt::format("{:.3f} mm", w / units::mm) : "none (no shadow)",
+                              std::isfinite(w) ? fmt::format("{:.3f}{} mm", w / units::mm, width_error(image, s))
+                                               : "none (no shadow)",
                               io::short_number(s / units::mm));
     }
     const double peak =

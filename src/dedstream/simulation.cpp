@@ -210,11 +210,9 @@ observe::CameraImage camera_image(const model::Case& c, const inflow::ResolvedSt
     if (imaged.empty()) imaged = all;
     std::sort(imaged.begin(), imaged.end());
     const double window_s = static_cast<double>(imaged.size()) / rate;
-    observe::CameraImage image =
-        observe::render_camera(flights, observe::camera_grid_of(c), c.observe.camera_extinction,
-                               std::isfinite(window_s) ? window_s : 0.0, imaged);
-    for (double z : caustic_planes_m(c, stream.spawn_height_m)) image.width14.push_back({z, image.width14_m(z)});
-    return image;
+    return observe::render_camera(flights, observe::camera_grid_of(c), c.observe.camera_extinction,
+                                  std::isfinite(window_s) ? window_s : 0.0, imaged,
+                                  caustic_planes_m(c, stream.spawn_height_m));
 }
 
 }  // namespace

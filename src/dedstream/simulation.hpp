@@ -34,7 +34,11 @@ class SlabStore;  // slabs.hpp
 // measured where the grains land on it; a work-plane profile that is no
 // Gaussian spot (R² of the fit below 0.9) reports the largest bin's flux as
 // its peak.
-inline constexpr int results_revision = 7;
+// 8: the camera's widths gain their jackknife standard errors
+// (camera.width14_standard_error_mm; every earlier number unchanged, but
+// stored points without them would leave the sweep's column and the
+// calibration's model errors empty).
+inline constexpr int results_revision = 8;
 
 struct StandoffResult {
     double standoff_m = 0.0;

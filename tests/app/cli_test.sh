@@ -411,13 +411,14 @@ check plot_three_runs 0 '' -- env MPLBACKEND=Agg "$bin" plot "$tmp/wp" "$tmp/wp_
     { echo "FAIL plot_three_runs: rebound or substrate missing"; fails=$((fails+1)); }
 # The camera's view: camera_side.csv and the picture run draws (camera_side.png), the widths in the
 # summary and on the terminal, "none" (not nan) below a work piece, a pixel too fine for the domain refused.
-check camera_run 0 'camera: width14 [0-9.]+ mm at 13 mm, [0-9.]+ mm at 20 mm' -- env MPLBACKEND=Agg "$bin" run --quiet \
+check camera_run 0 'camera: width14 [0-9.]+ ± [0-9.]+ mm at 13 mm, [0-9.]+ ± [0-9.]+ mm at 20 mm' -- env MPLBACKEND=Agg "$bin" run --quiet \
     --out "$tmp/cam" --output camera --set powder.grains=300
 [ "$(head -1 "$tmp/cam/camera_side.csv")" = "x_mm,z_mm,optical_depth" ] && [ -s "$tmp/cam/camera_side.png" ] &&
     grep -q 'wrote .*camera_side.csv, camera_side.png' "$tmp/out" && grep -q '"width14_mm": *{' "$tmp/cam/summary.json" &&
+    grep -q '"width14_standard_error_mm": *{' "$tmp/cam/summary.json" &&
     passes=$((passes+1)) ||
-    { echo "FAIL camera_run: camera_side.csv, camera_side.png or width14_mm missing"; fails=$((fails+1)); }
-check camera_wall 0 'width14 [0-9.]+ mm at 13 mm, none \(no shadow\) at 20 mm' -- env MPLBACKEND=Agg "$bin" run \
+    { echo "FAIL camera_run: camera_side.csv, camera_side.png, width14_mm or its errors missing"; fails=$((fails+1)); }
+check camera_wall 0 'width14 [0-9.]+ ± [0-9.]+ mm at 13 mm, none \(no shadow\) at 20 mm' -- env MPLBACKEND=Agg "$bin" run \
     --quiet --output camera --out "$tmp/cam_wall" --set powder.grains=100 --set substrate.standoff_mm=13
 check camera_pixel 2 'invalid value for observe.camera_pixel_mm: 0.002 .*at most 4e\+07 pixels' -- "$bin" run \
     --output camera --out "$tmp/cam_bad" --set observe.camera_pixel_mm=0.002

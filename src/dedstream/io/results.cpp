@@ -179,7 +179,8 @@ nlohmann::ordered_json size_classes_json(const std::vector<SizeClassResult>& cla
 // The camera's view: its pixel, Q, the grains imaged and the time T they
 // stand for, the darkest pixel's optical depth and the widths at 14 % of the
 // row's peak at the caustic's planes (a whole number of pixels, written to 12
-// digits so that 202 pixels of 0.05 mm read 10.1, not 10.100000000000001).
+// digits so that 202 pixels of 0.05 mm read 10.1, not 10.100000000000001),
+// and their delete-a-group jackknife standard errors.
 nlohmann::ordered_json camera_json(const observe::CameraImage& image) {
     nlohmann::ordered_json j;
     j["pixel_mm"] = image.grid.pixel_m / units::mm;
@@ -189,12 +190,15 @@ nlohmann::ordered_json camera_json(const observe::CameraImage& image) {
     j["max_optical_depth"] =
         image.optical_depth.empty() ? 0.0 : *std::max_element(image.optical_depth.begin(), image.optical_depth.end());
     j["integral_mm2"] = image.integral_m2() / (units::mm * units::mm);
-    nlohmann::ordered_json widths = nlohmann::ordered_json::object();
-    for (const auto& w : image.width14)
+    nlohmann::ordered_json widths = nlohmann::ordered_json::object(), errors = nlohmann::ordered_json::object();
+    for (const auto& w : image.width14) {
         widths[exact_number(w.z_m, units::mm)] =
             std::isfinite(w.width_m) ? nlohmann::ordered_json(std::stod(fmt::format("{:.12g}", w.width_m / units::mm)))
                                      : nlohmann::ordered_json(nullptr);
+        errors[exact_number(w.z_m, units::mm)] = mm(w.width_se_m);
+    }
     j["width14_mm"] = widths;
+    j["width14_standard_error_mm"] = errors;
     return j;
 }
 

@@ -69,20 +69,54 @@ void validate_camera(const model::Case& c, const KeyText& keys) {
             std::sqrt(2.0 * c.domain.half_width_m * c.domain.depth_m / max_camera_pixels) / units::mm));
 }
 
-double CameraImage::width14_m(double z_m) const {
+std::int64_t CameraImage::row_nearest(double z_m) const {
     const std::int64_t row = std::llround(z_m / grid.pixel_m) - grid.first_row;
-    if (row < 0 || row >= grid.rows) return std::numeric_limits<double>::quiet_NaN();
+    return row < 0 || row >= grid.rows ? -1 : row;
+}
+
+double CameraImage::width14_m(double z_m) const {
+    const std::int64_t row = row_nearest(z_m);
+    if (row < 0) return std::numeric_limits<double>::quiet_NaN();
+    return width14_of_row(&optical_depth[static_cast<std::size_t>(row * grid.columns)], grid.columns, grid.pixel_m);
+}
+
+std::vector<double> CameraImage::leave_out_row(int group, std::size_t plane) const {
+    const auto columns = static_cast<std::size_t>(grid.columns);
+    const std::int64_t row = group_rows.row[plane];
+    std::vector<double> out(columns, 0.0);
+    if (row < 0) return out;
+    const double* full = &optical_depth[static_cast<std::size_t>(row) * columns];
+    const double* own = &group_rows.depth[(static_cast<std::size_t>(group) * group_rows.planes() + plane) * columns];
+    for (std::size_t i = 0; i < columns; ++i) out[i] = full[i] - own[i];
+    return out;
+}
+
+double width14_of_row(const double* row, std::int64_t columns, double pixel_m) {
     double peak = 0.0;
-    for (std::int64_t i = 0; i < grid.columns; ++i) peak = std::max(peak, at(i, row));
+    for (std::int64_t i = 0; i < columns; ++i) peak = std::max(peak, row[i]);
     if (!(peak > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     const double threshold = 0.14 * peak;
-    std::int64_t lo = grid.columns, hi = -1;
-    for (std::int64_t i = 0; i < grid.columns; ++i)
-        if (at(i, row) >= threshold) {
+    std::int64_t lo = columns, hi = -1;
+    for (std::int64_t i = 0; i < columns; ++i)
+        if (row[i] >= threshold) {
             lo = std::min(lo, i);
             hi = i;
         }
-    return static_cast<double>(hi - lo + 1) * grid.pixel_m;
+    return static_cast<double>(hi - lo + 1) * pixel_m;
+}
+
+double jackknife_standard_error(const std::vector<double>& leave_one_out) {
+    const auto n = static_cast<double>(leave_one_out.size());
+    if (leave_one_out.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+    double mean = 0.0;
+    for (double w : leave_one_out) {
+        if (!std::isfinite(w)) return std::numeric_limits<double>::quiet_NaN();
+        mean += w;
+    }
+    mean /= n;
+    double squares = 0.0;
+    for (double w : leave_one_out) squares += (w - mean) * (w - mean);
+    return std::sqrt((n - 1.0) / n * squares);
 }
 
 double CameraImage::integral_m2() const {
@@ -92,7 +126,7 @@ double CameraImage::integral_m2() const {
 }
 
 void render_quadratic(const Vec3& a, const Vec3& b, const Vec3& c, double duration, double weight,
-                      const CameraGrid& grid, std::vector<double>& image) {
+                      const CameraGrid& grid, std::vector<double>& image, const RowTap& tap) {
     if (!(duration > 0.0)) return;
     const double dx = grid.pixel_m;
     const auto at = [&](int axis, double s) {
@@ -133,6 +167,10 @@ void render_quadratic(const Vec3& a, const Vec3& b, const Vec3& c, double durati
         const std::int64_t r = static_cast<std::int64_t>(std::floor(at(1, m) / dx + 0.5)) - grid.first_row;
         if (i < 0 || i >= grid.columns || r < 0 || r >= grid.rows) continue;
         image[static_cast<std::size_t>(r * grid.columns + i)] += weight * span;
+        if (tap.slots) {
+            const int slot = (*tap.slot_of_row)[static_cast<std::size_t>(r)];
+            if (slot >= 0) tap.slots[static_cast<std::size_t>(slot * grid.columns + i)] += weight * span;
+        }
     }
 }
 
@@ -140,10 +178,10 @@ namespace {
 
 // Adds weight * (time over each pixel) of one flight to `image`.
 void render_flight(const FlightRecorder& rec, const FlightRecorder::Flight& f, double weight, const CameraGrid& grid,
-                   std::vector<double>& image) {
+                   std::vector<double>& image, const RowTap& tap) {
     const motion::DragFlightLaw* drag = rec.drag();
     if (!drag) {
-        render_quadratic(f.x0, f.v0, rec.law().gravity(), f.t1 - f.t0, weight, grid, image);
+        render_quadratic(f.x0, f.v0, rec.law().gravity(), f.t1 - f.t0, weight, grid, image, tap);
         return;
     }
     // Chords of the drag law's pieces: a chord of length h departs from the
@@ -164,7 +202,7 @@ void render_flight(const FlightRecorder& rec, const FlightRecorder::Flight& f, d
                 const double t = k == chords ? ub : ua + static_cast<double>(k) * h;
                 const Vec3 to = drag->position(p, t);
                 const double span = t - (ua + static_cast<double>(k - 1) * h);
-                render_quadratic(from, (to - from) * (1.0 / span), Vec3{}, span, weight, grid, image);
+                render_quadratic(from, (to - from) * (1.0 / span), Vec3{}, span, weight, grid, image, tap);
                 from = to;
             }
         }
@@ -172,24 +210,103 @@ void render_flight(const FlightRecorder& rec, const FlightRecorder::Flight& f, d
     });
 }
 
+// The image rows the planes read, each once: a slot per distinct row.
+struct WatchedRows {
+    std::vector<int> slot_of_row;    // per image row
+    std::vector<int> slot_of_plane;  // -1: the plane is outside the image
+    int slots = 0;
+};
+
+WatchedRows watched_rows(const CameraImage& image, const std::vector<double>& planes_m) {
+    WatchedRows w;
+    w.slot_of_row.assign(static_cast<std::size_t>(image.grid.rows), -1);
+    for (double z : planes_m) {
+        const std::int64_t row = image.row_nearest(z);
+        if (row >= 0 && w.slot_of_row[static_cast<std::size_t>(row)] < 0)
+            w.slot_of_row[static_cast<std::size_t>(row)] = w.slots++;
+        w.slot_of_plane.push_back(row >= 0 ? w.slot_of_row[static_cast<std::size_t>(row)] : -1);
+    }
+    return w;
+}
+
+// One chunk of flights' group rows: the groups first_group .. of its flights, `slots` rows of `columns` each.
+struct ChunkRows {
+    int first_group = 0;
+    std::vector<double> depth;  // [((group - first_group) * slots + slot) * columns + column]
+};
+
+// The chunks' group rows summed in chunk order (the same sums whatever the threads), one row per plane.
+void add_group_rows(CameraImage& image, const std::vector<ChunkRows>& chunks, const WatchedRows& watched) {
+    CameraImage::GroupRows& g = image.group_rows;
+    const auto columns = static_cast<std::size_t>(image.grid.columns);
+    const std::size_t planes = g.planes();
+    g.depth.assign(static_cast<std::size_t>(g.groups) * planes * columns, 0.0);
+    const std::size_t row_values = static_cast<std::size_t>(watched.slots) * columns;
+    for (const ChunkRows& chunk : chunks) {
+        const std::size_t held = row_values > 0 ? chunk.depth.size() / row_values : 0;
+        for (std::size_t k = 0; k < held; ++k)
+            for (std::size_t p = 0; p < planes; ++p) {
+                const int slot = watched.slot_of_plane[p];
+                if (slot < 0) continue;
+                const double* from = &chunk.depth[k * row_values + static_cast<std::size_t>(slot) * columns];
+                double* to = &g.depth[((static_cast<std::size_t>(chunk.first_group) + k) * planes + p) * columns];
+                for (std::size_t i = 0; i < columns; ++i) to[i] += from[i];
+            }
+    }
+}
+
+// width14 and its jackknife standard error at each plane, from the full image and the groups' rows.
+void measure_widths(CameraImage& image, const std::vector<double>& planes_m) {
+    const CameraImage::GroupRows& g = image.group_rows;
+    for (std::size_t p = 0; p < planes_m.size(); ++p) {
+        CameraImage::Width w{planes_m[p], image.width14_m(planes_m[p]), std::numeric_limits<double>::quiet_NaN()};
+        if (g.row[p] >= 0 && g.groups >= 2) {
+            std::vector<double> leave_one_out;
+            for (int k = 0; k < g.groups; ++k) {
+                const std::vector<double> row = image.leave_out_row(k, p);
+                leave_one_out.push_back(width14_of_row(row.data(), image.grid.columns, image.grid.pixel_m));
+            }
+            w.width_se_m = jackknife_standard_error(leave_one_out);
+        }
+        image.width14.push_back(w);
+    }
+}
+
 }  // namespace
 
 CameraImage render_camera(const FlightRecorder& rec, const CameraGrid& grid, double extinction, double window_s,
-                          const std::vector<std::int64_t>& imaged) {
+                          const std::vector<std::int64_t>& imaged, const std::vector<double>& planes_m, int groups) {
     CameraImage out;
     out.grid = grid;
     out.extinction = extinction;
     out.window_s = window_s;
     out.grains = static_cast<std::int64_t>(imaged.size());
     out.optical_depth.assign(grid.size(), 0.0);
-    if (imaged.empty() || !(window_s > 0.0)) return out;
+    const WatchedRows watched = watched_rows(out, planes_m);
+    CameraImage::GroupRows& group_rows = out.group_rows;
+    for (double z : planes_m) group_rows.row.push_back(out.row_nearest(z));
+    if (imaged.empty() || !(window_s > 0.0)) {
+        measure_widths(out, planes_m);
+        return out;
+    }
     std::vector<std::int64_t> chosen = imaged;
     std::sort(chosen.begin(), chosen.end());
+    // Group k holds the k-th of G equal stretches of the sorted grain numbers (G at most the grains).
+    const auto grains = static_cast<std::int64_t>(chosen.size());
+    group_rows.groups = static_cast<int>(std::min<std::int64_t>(std::max(groups, 1), grains));
+    const auto group_of = [&](std::int64_t grain) {
+        const auto position = std::lower_bound(chosen.begin(), chosen.end(), grain) - chosen.begin();
+        return static_cast<int>(position * group_rows.groups / grains);
+    };
     // The imaged grains' flights in the order of grains and time (the finished recorder's), whatever order the
-    // engine reported them in.
+    // engine reported them in; so each group's flights are consecutive.
     std::vector<FlightRecorder::Flight> flights;
+    std::vector<int> group_of_flight;
     for (const FlightRecorder::Flight& f : rec.flights())
-        if (std::binary_search(chosen.begin(), chosen.end(), f.grain)) flights.push_back(f);
+        if (std::binary_search(chosen.begin(), chosen.end(), f.grain)) {
+            flights.push_back(f);
+            group_of_flight.push_back(group_of(f.grain));
+        }
     // Fixed chunks, each into its own image, summed in order: the same sums
     // whatever the threads (at most 256 MB of partial images).
     const double image_bytes = static_cast<double>(grid.size()) * sizeof(double);
@@ -197,18 +314,30 @@ CameraImage render_camera(const FlightRecorder& rec, const CameraGrid& grid, dou
     const std::int64_t n = static_cast<std::int64_t>(flights.size());
     const std::int64_t chunks = std::clamp<std::int64_t>(n / 1024, 1, most);
     std::vector<std::vector<double>> partial(static_cast<std::size_t>(chunks));
+    std::vector<ChunkRows> partial_rows(static_cast<std::size_t>(chunks));
+    const auto row_values = static_cast<std::size_t>(watched.slots * grid.columns);
     const double per_area = extinction * pi / (window_s * grid.pixel_m * grid.pixel_m);
     parallel_for(chunks, [&](std::int64_t k) {
         std::vector<double>& image = partial[static_cast<std::size_t>(k)];
         image.assign(grid.size(), 0.0);
-        for (std::int64_t i = n * k / chunks; i < n * (k + 1) / chunks; ++i) {
+        const std::int64_t begin = n * k / chunks, end = n * (k + 1) / chunks;
+        if (begin == end) return;
+        ChunkRows& rows = partial_rows[static_cast<std::size_t>(k)];
+        rows.first_group = group_of_flight[static_cast<std::size_t>(begin)];
+        const int last_group = group_of_flight[static_cast<std::size_t>(end - 1)];
+        rows.depth.assign(static_cast<std::size_t>(last_group - rows.first_group + 1) * row_values, 0.0);
+        for (std::int64_t i = begin; i < end; ++i) {
             const FlightRecorder::Flight& f = flights[static_cast<std::size_t>(i)];
             const double r = rec.radius_m(f.grain);
-            render_flight(rec, f, per_area * r * r, grid, image);
+            const auto own = static_cast<std::size_t>(group_of_flight[static_cast<std::size_t>(i)] - rows.first_group);
+            const RowTap tap{&watched.slot_of_row, rows.depth.data() + own * row_values};
+            render_flight(rec, f, per_area * r * r, grid, image, tap);
         }
     });
     for (const auto& image : partial)
         for (std::size_t p = 0; p < image.size(); ++p) out.optical_depth[p] += image[p];
+    add_group_rows(out, partial_rows, watched);
+    measure_widths(out, planes_m);
     return out;
 }
 

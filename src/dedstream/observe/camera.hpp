@@ -52,16 +52,33 @@ struct CameraImage {
     // The stream's width per row as camera studies read it: from the outer
     // edge of the outermost pixel at >= 14 % of the row's largest tau to that
     // of the outermost on the other side (NaN for a row without shadow).
+    // width_se_m: the delete-a-group jackknife's standard error of width_m
+    // (NaN with fewer than 2 groups of grains, or a leave-one-out row without shadow).
     struct Width {
-        double z_m = 0.0, width_m = 0.0;
+        double z_m = 0.0, width_m = 0.0, width_se_m = 0.0;
     };
     std::vector<Width> width14;  // at the planes asked for (the caustic's)
+
+    // What the jackknife reads: the imaged grains split into groups of
+    // consecutive grain numbers (stretches of the stream in time), and each
+    // group's own optical depth in the rows width14 reads, one row per plane.
+    struct GroupRows {
+        int groups = 0;                 // the groups that have grains
+        std::vector<std::int64_t> row;  // per plane: the image row read (-1: outside the image)
+        std::vector<double> depth;      // [(group * planes + plane) * columns + column]
+        std::size_t planes() const { return row.size(); }
+    };
+    GroupRows group_rows;
 
     double at(std::int64_t column, std::int64_t row) const {
         return optical_depth[static_cast<std::size_t>(row * grid.columns + column)];
     }
     // The width at 14 % of the largest tau of the row whose centre is nearest z (NaN outside the image).
     double width14_m(double z_m) const;
+    // The row whose centre is nearest z (-1 outside the image).
+    std::int64_t row_nearest(double z_m) const;
+    // The plane's row of the full image without the grains of group g.
+    std::vector<double> leave_out_row(int group, std::size_t plane) const;
     // sum tau dx dz: the time-averaged shadow area Q sum pi r^2 t_g / T.
     double integral_m2() const;
 };
@@ -77,15 +94,33 @@ void validate_camera(const model::Case& c, const KeyText& keys);
 // A chord of a drag path departs from it by at most this share of a pixel (50 nm of a 0.05 mm pixel).
 inline constexpr double camera_chord_tolerance_pixels = 1e-3;
 
+// The groups of consecutive grains the camera's jackknife leaves out in turn.
+inline constexpr int camera_jackknife_groups = 10;
+
 // The image of the grains `imaged` (grain numbers; every flight of each) standing for window_s seconds, from
-// the flights of a finished recorder. The same image whatever the thread count.
+// the flights of a finished recorder, with width14 and its jackknife standard error at each of planes_m (the
+// groups: `groups` stretches of consecutive imaged grains). The same image whatever the thread count.
 CameraImage render_camera(const FlightRecorder& flights, const CameraGrid& grid, double extinction, double window_s,
-                          const std::vector<std::int64_t>& imaged);
+                          const std::vector<std::int64_t>& imaged, const std::vector<double>& planes_m = {},
+                          int groups = camera_jackknife_groups);
+
+// The width at 14 % of the row's largest tau: from the outer edge of the outermost
+// pixel at or above it to the other's (NaN for a row without shadow).
+double width14_of_row(const double* row, std::int64_t columns, double pixel_m);
+
+// The delete-a-group jackknife's standard error, sqrt((G - 1) / G sum (w_g - mean w)^2),
+// of the leave-one-out values w_g (NaN with fewer than two, or one not finite).
+double jackknife_standard_error(const std::vector<double>& leave_one_out);
 
 // Adds weight * (time over each pixel) of the path p(s) = a + b s + c s^2 / 2,
 // s in [0, duration] (x and z only), to `image`: exact, from the instants the
 // path crosses the pixels' edges. Exposed for the tests.
+// `tap`, when given, receives the same additions to the rows it watches as well.
+struct RowTap {
+    const std::vector<int>* slot_of_row = nullptr;  // per image row: its slot, or -1 (unwatched)
+    double* slots = nullptr;                        // [slot * columns + column]
+};
 void render_quadratic(const Vec3& a, const Vec3& b, const Vec3& c, double duration, double weight,
-                      const CameraGrid& grid, std::vector<double>& image);
+                      const CameraGrid& grid, std::vector<double>& image, const RowTap& tap = {});
 
 }  // namespace dedstream::observe

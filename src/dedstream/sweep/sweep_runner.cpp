@@ -261,6 +261,9 @@ std::vector<SpotColumn> spot_columns(const std::vector<std::string>& standoffs, 
         out.push_back({fmt::format("camera_width14_mm@{}", s), [=](const nlohmann::json& j) {
                            return at_path(j, {"camera", "width14_mm", s});
                        }});
+        out.push_back({fmt::format("camera_width14_mm_se@{}", s), [=](const nlohmann::json& j) {
+                           return at_path(j, {"camera", "width14_standard_error_mm", s});
+                       }});
         for (const char* key : {"attenuation", "power_at_plane_w", "melted_mass_fraction"}) {
             const std::string k(key);
             out.push_back({fmt::format("laser_{}@{}", k, s), [=](const nlohmann::json& j) {
