@@ -69,6 +69,25 @@ def test_the_picture_is_the_transmitted_light_with_a_scale_bar_and_the_widths(tm
     style.pyplot().close(figure)
 
 
+def test_the_widths_standard_errors_are_error_bars_and_in_the_labels(tmp_path):
+    _, _, _, widths = write_camera_run(str(tmp_path / "run"))
+    path = str(tmp_path / "run" / "summary.json")
+    with open(path, encoding="utf-8") as f:
+        summary = json.load(f)
+    summary["camera"]["width14_standard_error_mm"] = {"13": 0.12, "20": None}   # no error at 20 mm
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(summary, f)
+    figure = camera.draw([io.read_run(str(tmp_path / "run"))])
+    ax = figure.axes[0]
+    texts = [t.get_text() for t in ax.texts]
+    assert f"{widths['13']:.2f} ± 0.12 mm" in texts and f"{widths['20']:.2f} mm" in texts, texts
+    bars = [c for c in ax.containers if type(c).__name__ == "ErrorbarContainer"]
+    assert len(bars) == 1   # at 13 mm only
+    segments = bars[0].lines[2][0].get_segments()
+    assert [round(float(seg[1][0] - seg[0][0]), 9) for seg in segments] == [0.12, 0.12]   # ± 0.06 at each edge
+    style.pyplot().close(figure)
+
+
 def test_a_widths_bar_at_the_edge_of_the_field_keeps_its_label_inside(tmp_path):
     write_camera_run(str(tmp_path / "run"), sigma_mm=lambda z: 2.5)   # wide: the 14 % span reaches the field's edge
     figure = camera.draw([io.read_run(str(tmp_path / "run"))])
@@ -133,3 +152,5 @@ def test_the_cli_run_writes_the_image_its_picture_and_a_width_per_caustic_plane(
     above = np.nonzero(row >= 0.14 * row.max())[0]
     assert cam["width14_mm"]["13"] == pytest.approx((above[-1] - above[0] + 1) * PIXEL_MM, abs=1e-9)
     assert math.isfinite(cam["width14_mm"]["13"]) and 0.5 < cam["width14_mm"]["13"] < 5
+    assert list(cam["width14_standard_error_mm"]) == list(cam["width14_mm"])
+    assert 0 <= cam["width14_standard_error_mm"]["13"] < 1

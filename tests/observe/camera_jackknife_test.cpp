@@ -168,9 +168,9 @@ TEST(CameraJackknife, FewGrainsMakeFewerGroupsAndOneGrainNoError) {
 //
 // So the error is conservative: the width is the span of the OUTERMOST pixels
 // over the threshold, an extreme-like statistic of the noisy tail pixels, for
-// which the jackknife is known to overstate the variance (48 seeds, 10 000
-// grains, Poisson timing or a smoothed sub-pixel edge gave the same 1.5 to 2.3;
-// docs/theory/camera.md). Within a factor of 2 at the planes about the
+// which the jackknife is known to overstate the variance (48 seeds, 1000 or
+// 10 000 grains, Poisson timing or a sub-pixel edge gave 1.1 to 2.7, mostly
+// 1.6 to 2.3: docs/notes/2026-12-25-camera-jackknife.md). Within a factor of 2 at the planes about the
 // stand-off (10 and 13 mm), never below the spread and within 2.5 of it anywhere.
 TEST(CameraJackknife, StandardErrorMatchesTheSpreadOverSeeds) {
     model::Case c = model::default_case();

@@ -1,6 +1,7 @@
 """The camera's view of a run (output "camera"): camera_side.png, the transmitted light e^(−τ) of a
 backlit camera looking along +y, from camera_side.csv (x_mm, z_mm, optical_depth), with a mm scale bar
-and the summary's widths at 14 % of each stand-off row's peak optical depth."""
+and the summary's widths at 14 % of each stand-off row's peak optical depth (with their jackknife standard
+errors as error bars)."""
 
 import math
 import os
@@ -89,23 +90,29 @@ def draw(runs):
         ax.text(x0 + 0.5 * bar, y0 - 0.015 * depth, f"{style.fmt_g(bar)} mm", ha="center", va="bottom",
                 color="#c0143c", fontsize=8)
         widths = {float(k): v for k, v in r.summary.get("camera", {}).get("width14_mm", {}).items()}
+        errors = {float(k): v for k, v in r.summary.get("camera", {}).get("width14_standard_error_mm", {}).items()}
         marked = []
         for s in workplane.standoffs_mm(r):
             w = next((v for k, v in widths.items() if abs(k - s) < 1e-9), None)
             if w is None or not math.isfinite(w) or s > depth:
                 continue
+            se = next((v for k, v in errors.items() if abs(k - s) < 1e-9), None)
+            se = se if se is not None and math.isfinite(se) else None   # older summaries have none
             row = tau[int(np.argmin(np.abs(z - s)))]
             above = np.nonzero(row >= 0.14 * row.max())[0]
             left, right = x[above[0]] - 0.5 * pixel, x[above[-1]] + 0.5 * pixel
             ax.annotate("", xy=(left, s), xytext=(right, s), annotation_clip=False,
                         arrowprops=dict(arrowstyle="|-|", color="#1f5fbf", linewidth=1.0, mutation_scale=3))
-            label = f"{w:.2f} mm"
+            if se is not None:   # the width's standard error shared by its two edges: ± se / 2 at each
+                ax.errorbar([left, right], [s, s], xerr=0.5 * se, fmt="none", ecolor="#1f5fbf", elinewidth=0.8,
+                            capsize=2)
+            label = f"{w:.2f} ± {se:.2f} mm" if se is not None else f"{w:.2f} mm"
             if right + 0.45 * half < half:     # room on the right of the bar
                 ax.text(right + 0.03 * half, s, label, va="center", ha="left", color="#1f5fbf", fontsize=7.5)
             else:                              # a wide bar: the label above its middle, inside the panel
                 ax.text(0.5 * (left + right), s - 0.01 * depth, label, va="bottom", ha="center", color="#1f5fbf",
                         fontsize=7.5)
-            marked.append(f"{style.fmt_g(s)} mm: {w:.2f} mm")
+            marked.append(f"{style.fmt_g(s)} mm: {label}")
         bar_ = figure.colorbar(shown, ax=ax, shrink=0.8, pad=0.02)
         bar_.set_label("transmitted light $e^{-\\tau}$")
         notes.append(f"{workplane.run_label(r, runs) + ': ' if n > 1 else 'The '}largest optical depth τ {peak:.3g}, "
@@ -116,6 +123,7 @@ def draw(runs):
                               "Q Σ πr² t(x, z) / (T Δx Δz) (t the time a grain's centre is over the pixel, T the time "
                               "the imaged grains stand for). The grey scale spans the image's darkest pixel to full "
                               "light; the field of view is the shadow's extent plus 1 mm. Blue bars: the stream's "
-                              "width between the outermost pixels at ≥ 14 % of the row's largest τ. "
+                              "width between the outermost pixels at ≥ 14 % of the row's largest τ (± its delete-a-group "
+                              "jackknife standard error, half at each edge, when the run has one). "
                               + ". ".join(notes) + ".")
     return figure
