@@ -471,6 +471,37 @@ TEST(ResultsSummaryJson, HoldsTheRunsMeasurements) {
     EXPECT_EQ(j["mean_rebound_deg"].get<double>(), r.mean_rebound_deg);
 }
 
+// The camera's widths and their standard errors, keyed by the same planes;
+// below a work piece (no shadow) both are null.
+TEST(ResultsSummaryJson, CameraWidthsCarryTheirStandardErrors) {
+    model::Case c = model::default_case();
+    c.powder.grains = 300;
+    c.observe.outputs = {"camera"};
+    c.substrate.standoff_m = 13e-3;
+    const RunResult r = run_case(c);
+    ASSERT_TRUE(r.camera.has_value());
+    const nlohmann::ordered_json j = summary_json(r)["camera"];
+    const auto& widths = j["width14_mm"];
+    const auto& errors = j["width14_standard_error_mm"];
+    ASSERT_EQ(errors.size(), widths.size());
+    ASSERT_EQ(errors.size(), r.camera->width14.size());
+    std::size_t k = 0;
+    for (const auto& [z, w] : widths.items()) {
+        const observe::CameraImage::Width& expected = r.camera->width14[k++];
+        ASSERT_TRUE(errors.contains(z)) << z;
+        if (std::isfinite(expected.width_se_m)) {
+            EXPECT_DOUBLE_EQ(errors[z].get<double>(), expected.width_se_m / units::mm) << z;
+        } else {
+            EXPECT_TRUE(errors[z].is_null()) << z;
+        }
+        if (w.is_null()) {
+            EXPECT_TRUE(errors[z].is_null()) << z;
+        }
+    }
+    EXPECT_TRUE(errors["13"].is_number());  // the stream reaches the work piece's plane
+    EXPECT_TRUE(errors["20"].is_null());    // below it: no shadow
+}
+
 // The fractions are fractions of the grains: collided_grains / grains.
 TEST(ResultsSummaryJson, FractionsAreCollidedOverGrains) {
     const auto j = summary_json(small_run());

@@ -110,16 +110,18 @@ TEST(CameraJackknife, LeaveOneGroupOutRowsMatchRenderingTheOtherGroupsAlone) {
                     << planes[p];
             brute_widths.push_back(brute[static_cast<std::size_t>(k)].width14_m(planes[p]));
             const double jackknife_row = width14_of_row(row.data(), columns, image.grid.pixel_m);
-            if (std::isnan(brute_widths.back()))
+            if (std::isnan(brute_widths.back())) {
                 EXPECT_TRUE(std::isnan(jackknife_row));
-            else
+            } else {
                 EXPECT_EQ(jackknife_row, brute_widths.back()) << planes[p] << " group " << k;
+            }
         }
         const double se = jackknife_standard_error(brute_widths);
-        if (std::isnan(se))
+        if (std::isnan(se)) {
             EXPECT_TRUE(std::isnan(w.width_se_m)) << planes[p];
-        else
+        } else {
             EXPECT_EQ(w.width_se_m, se) << planes[p];
+        }
         compared += std::isfinite(se) ? 1 : 0;
     }
     EXPECT_GT(compared, 40);
