@@ -14,6 +14,7 @@
 #include "dedstream/motion/flight_law.hpp"
 #include "dedstream/observe/camera.hpp"
 #include "dedstream/simulation.hpp"
+#include "observe/fanned_flights.hpp"
 
 using namespace dedstream;
 using namespace dedstream::observe;
@@ -213,15 +214,10 @@ TEST(CameraJackknife, StandardErrorMatchesTheSpreadOverSeeds) {
 // with its own groups' rows, summed in chunk order.
 TEST(CameraJackknife, ErrorsAreTheSameWhateverTheThreadCount) {
     FlightRecorder rec(motion::FlightLaw({0, 0, 9.81}));
-    std::vector<std::int64_t> grains;
-    for (std::int64_t g = 0; g < 20000; ++g) {
-        const double u = static_cast<double>(g) / 20000.0;
-        rec.on_grain_inserted(g, u * 1e-3, {}, {}, 10e-6 + 10e-6 * u);
-        rec.on_free_flight(g, u * 1e-3, {1e-3 * std::sin(7 * u), 0, 0.1e-3}, {0.3 * std::cos(11 * u), 0, 4.0});
-        rec.on_grain_left(g, u * 1e-3 + 3e-3, {}, {});
+    test_support::record_fanned_flights(rec, 20000);
+    std::vector<std::int64_t> grains;  // two in three: groups of unequal grain-number spans
+    for (std::int64_t g = 0; g < 20000; ++g)
         if (g % 3 != 0) grains.push_back(g);
-    }
-    rec.finish();
     const CameraGrid grid = CameraGrid::covering(0.05e-3, 1e-3, 0.0, 2e-3);
     const std::vector<double> planes = {0.5e-3, 1e-3, 1.5e-3, 2e-3};
     const int threads = parallel_threads();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/motion/free_flight.hpp"
 #include "dedstream/simulation.hpp"
+#include "observe/fanned_flights.hpp"
 
 using namespace dedstream;
 using namespace dedstream::observe;
@@ -336,15 +338,9 @@ TEST(Camera, WidthsMatchABruteForceRenderingOfTheSamePaths) {
 // The same image whatever the threads: fixed chunks summed in order.
 TEST(Camera, TheImageIsTheSameWhateverTheThreadCount) {
     FlightRecorder rec(motion::FlightLaw({0, 0, 9.81}));
-    std::vector<std::int64_t> grains;
-    for (std::int64_t g = 0; g < 5000; ++g) {
-        const double u = static_cast<double>(g) / 5000.0;
-        rec.on_grain_inserted(g, u * 1e-3, {}, {}, 10e-6 + 10e-6 * u);
-        rec.on_free_flight(g, u * 1e-3, {1e-3 * std::sin(7 * u), 0, 0.1e-3}, {0.3 * std::cos(11 * u), 0, 4.0});
-        rec.on_grain_left(g, u * 1e-3 + 3e-3, {}, {});
-        grains.push_back(g);
-    }
-    rec.finish();
+    test_support::record_fanned_flights(rec, 5000);
+    std::vector<std::int64_t> grains(5000);
+    std::iota(grains.begin(), grains.end(), std::int64_t{0});
     const CameraGrid grid = small_grid();
     set_parallel_threads(1);
     const CameraImage one = render_camera(rec, grid, 1.0, 1e-3, grains);
