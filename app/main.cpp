@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "dedstream/core/huge_page_heap.hpp"
 #include "dedstream/core/input_error.hpp"
 #include "dedstream/core/plugin.hpp"
 #include "dedstream/gas/vtk_field.hpp"
@@ -105,6 +106,9 @@ std::string version_text() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Before anything large is allocated: a small run's ~1000 fresh 4 KiB pages had cost it 8 ms in page faults
+    // (core/huge_page_heap.hpp); a few system calls, no memory touched.
+    dedstream::memory::put_heap_on_huge_pages(std::size_t{28} << 20);
     CLI::App app{
         "dedstream: the powder stream of a coaxial DED nozzle (discrete outlets or an annular gap), grain by grain"};
     app.formatter(std::make_shared<AllowedValuesFormatter>());  // before the commands, which inherit it
