@@ -55,10 +55,15 @@ inline Event make_event(EventKind kind, double time, std::int64_t a = -1, std::i
 
 // A calendar queue (Brown 1988): events fall into buckets of `width` seconds;
 // only the current bucket is kept as a (small, cache-resident) binary heap,
-// the next few thousand buckets are plain vectors, and events beyond them wait
-// in an overflow heap. Push and pop cost O(1) on average instead of O(log n)
-// on a heap of every grain's next crossing. The order of events is the same
-// total order as a single heap's: (time, kind, tie-break).
+// the next few thousand buckets are lists in arrival order, and events beyond
+// them wait in an overflow heap. Push and pop cost O(1) on average instead of
+// O(log n) on a heap of every grain's next crossing. The order of events is the
+// same total order as a single heap's: (time, kind, tie-break).
+//
+// The buckets' lists are threaded through one pool of nodes with a free list:
+// a vector per bucket had cost every bucket its own allocations as it filled
+// (a 1000-grain run pushes ~60 000 events into ~15 000 buckets: a malloc or a
+// reallocation for most of them, and 1 MiB of buffers touched once).
 class EventQueue {
 public:
     explicit EventQueue(double bucket_width_s = 1e-7, std::size_t buckets = 4096)
@@ -72,8 +77,7 @@ public:
             current_heap_.push_back(e);
             std::push_heap(current_heap_.begin(), current_heap_.end(), Later{});
         } else if (b < current_ + static_cast<std::int64_t>(ring_.size())) {
-            ring_[static_cast<std::size_t>(b) % ring_.size()].push_back(e);
-            ++in_ring_;
+            append_to_ring(b, e);
         } else {
             overflow_.push_back(e);
             std::push_heap(overflow_.begin(), overflow_.end(), Later{});
@@ -107,10 +111,7 @@ private:
             current_ = std::max(current_ + 1, bucket_of(overflow_.front().time));  // jump over empty time
         else
             ++current_;
-        auto& slot = ring_[static_cast<std::size_t>(current_) % ring_.size()];
-        in_ring_ -= slot.size();
-        current_heap_.swap(slot);
-        slot.clear();
+        take_bucket(current_);
         // Overflow events that now fall within reach of the ring.
         const std::int64_t horizon = current_ + static_cast<std::int64_t>(ring_.size());
         while (!overflow_.empty() && bucket_of(overflow_.front().time) < horizon) {
@@ -118,18 +119,56 @@ private:
             const Event e = overflow_.back();
             overflow_.pop_back();
             const std::int64_t b = bucket_of(e.time);
-            if (b <= current_) {
+            if (b <= current_)
                 current_heap_.push_back(e);
-            } else {
-                ring_[static_cast<std::size_t>(b) % ring_.size()].push_back(e);
-                ++in_ring_;
-            }
+            else
+                append_to_ring(b, e);
         }
         std::make_heap(current_heap_.begin(), current_heap_.end(), Later{});
     }
 
+    // A bucket of the ring: its events' nodes in arrival order (none: -1).
+    struct Bucket {
+        std::int32_t head = -1, tail = -1;
+    };
+    struct Node {
+        Event event;
+        std::int32_t next = -1;
+    };
+
+    void append_to_ring(std::int64_t bucket, const Event& e) {
+        std::int32_t n = free_;
+        if (n >= 0) {
+            free_ = nodes_[static_cast<std::size_t>(n)].next;
+        } else {
+            n = static_cast<std::int32_t>(nodes_.size());
+            nodes_.emplace_back();
+        }
+        nodes_[static_cast<std::size_t>(n)] = {e, -1};
+        Bucket& slot = ring_[static_cast<std::size_t>(bucket) % ring_.size()];
+        (slot.tail >= 0 ? nodes_[static_cast<std::size_t>(slot.tail)].next : slot.head) = n;
+        slot.tail = n;
+        ++in_ring_;
+    }
+    // Moves a bucket's events, in arrival order, onto the (empty) current heap, and its nodes to the free list.
+    void take_bucket(std::int64_t bucket) {
+        Bucket& slot = ring_[static_cast<std::size_t>(bucket) % ring_.size()];
+        for (std::int32_t n = slot.head; n >= 0;) {
+            Node& node = nodes_[static_cast<std::size_t>(n)];
+            current_heap_.push_back(node.event);
+            const std::int32_t next = node.next;
+            node.next = free_;
+            free_ = n;
+            n = next;
+            --in_ring_;
+        }
+        slot = Bucket{};
+    }
+
     double width_;
-    std::vector<std::vector<Event>> ring_;
+    std::vector<Bucket> ring_;
+    std::vector<Node> nodes_;  // the ring's events, and free nodes chained from free_
+    std::int32_t free_ = -1;
     std::vector<Event> current_heap_;
     std::vector<Event> overflow_;  // a heap
     std::int64_t current_ = -1;
