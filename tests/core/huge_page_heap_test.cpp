@@ -112,12 +112,13 @@ TEST(HugePageHeap, ARunOnTheAdvisedHeapIsTheSameRun) {
         {
             memory::put_heap_on_huge_pages(std::size_t{16} << 20);
             const RunResult r = run_case(c);
-            const bool same = r.contacts == plain.contacts && r.stats.events == plain.stats.events &&
-                              r.mean_rebound_deg == plain.mean_rebound_deg &&
-                              r.standoffs[0].fraction == plain.standoffs[0].fraction &&
-                              r.standoffs[1].fraction == plain.standoffs[1].fraction &&
-                              r.stream.caustic.waist.z_m == plain.stream.caustic.waist.z_m &&
-                              r.stream.caustic.waist.z_standard_error_m == plain.stream.caustic.waist.z_standard_error_m;
+            const bool same =
+                r.contacts == plain.contacts && r.stats.events == plain.stats.events &&
+                r.mean_rebound_deg == plain.mean_rebound_deg &&
+                r.standoffs[0].fraction == plain.standoffs[0].fraction &&
+                r.standoffs[1].fraction == plain.standoffs[1].fraction &&
+                r.stream.caustic.waist.z_m == plain.stream.caustic.waist.z_m &&
+                r.stream.caustic.waist.z_standard_error_m == plain.stream.caustic.waist.z_standard_error_m;
             std::exit(same ? 0 : 1);
         },
         ::testing::ExitedWithCode(0), "");

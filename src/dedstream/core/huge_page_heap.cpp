@@ -43,7 +43,7 @@ HugePageHeap put_heap_on_huge_pages(std::size_t bytes) {
     // touched, so it costs address space only): the top then starts there, its first block's data on the
     // boundary.
     const std::size_t pad_chunk = boundary - start;  // both 16-aligned: exactly the chunk glibc makes for it
-    static const void* pad = nullptr;  // held for the process's life (reachable, for leak checkers)
+    static const void* pad = nullptr;                // held for the process's life (reachable, for leak checkers)
     pad = std::malloc(pad_chunk - sizeof(std::size_t));
     if (address(pad) != start) return {};  // another layout: leave it be (the pad is address space only)
 
