@@ -57,16 +57,16 @@ public:
 
     template <typename Visit>
     void for_each_in(const Cell& c, Visit&& visit) const {
-        const std::uint64_t key = pack(c);
-        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = chain_[static_cast<std::size_t>(g)].next)
-            if (chain_[static_cast<std::size_t>(g)].key == key) visit(g);
+        for_each_with_key(pack(c), visit);
     }
-    // The 27 cells around c.
+    // The 27 cells around c (z, then y, then x outermost to innermost). Their keys are put together from
+    // each axis's three fields (a key of a cell near c is one OR of them per axis, not a packing).
     template <typename Visit>
     void for_each_near(const Cell& c, Visit&& visit) const {
-        for (std::int64_t dz = -1; dz <= 1; ++dz)
-            for (std::int64_t dy = -1; dy <= 1; ++dy)
-                for (std::int64_t dx = -1; dx <= 1; ++dx) for_each_in({c[0] + dx, c[1] + dy, c[2] + dz}, visit);
+        const Fields x = fields_around(c[0], 0), y = fields_around(c[1], 1), z = fields_around(c[2], 2);
+        for (const std::uint64_t kz : z)
+            for (const std::uint64_t ky : y)
+                for (const std::uint64_t kx : x) for_each_with_key(kz | ky | kx, visit);
     }
     // The cells meeting the cube of half-edge `reach` around the lab
     // position X at time t: all that can hold a grain centre within `reach`
@@ -94,15 +94,11 @@ public:
     template <typename Visit>
     void for_each_in_new_slab(const Cell& moved_to, int axis, int direction, Visit&& visit) const {
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        Cell c = moved_to;
-        c[static_cast<std::size_t>(axis)] += direction;
-        for (std::int64_t du = -1; du <= 1; ++du)
-            for (std::int64_t dv = -1; dv <= 1; ++dv) {
-                Cell q = c;
-                q[static_cast<std::size_t>(u)] += du;
-                q[static_cast<std::size_t>(v)] += dv;
-                for_each_in(q, visit);
-            }
+        const std::uint64_t slab = field(moved_to[static_cast<std::size_t>(axis)] + direction, axis);
+        const Fields fu = fields_around(moved_to[static_cast<std::size_t>(u)], u);
+        const Fields fv = fields_around(moved_to[static_cast<std::size_t>(v)], v);
+        for (const std::uint64_t ku : fu)
+            for (const std::uint64_t kv : fv) for_each_with_key(slab | ku | kv, visit);
     }
 
 private:
@@ -113,10 +109,21 @@ private:
         const double above = f > -limit ? f : -limit;
         return static_cast<std::int64_t>(above < limit ? above : limit);
     }
-    static std::uint64_t pack(const Cell& c) {
+    // A cell's key: its three coordinates' low 21 bits side by side (cells 2^21 apart share a key: a grain
+    // that far away is visited as a neighbour, and its touch prediction finds it out of reach).
+    static std::uint64_t field(std::int64_t coordinate, int axis) {
         constexpr std::uint64_t m = (1ULL << 21) - 1;
-        return (static_cast<std::uint64_t>(c[0]) & m) | ((static_cast<std::uint64_t>(c[1]) & m) << 21) |
-               ((static_cast<std::uint64_t>(c[2]) & m) << 42);
+        return (static_cast<std::uint64_t>(coordinate) & m) << (21 * axis);
+    }
+    static std::uint64_t pack(const Cell& c) { return field(c[0], 0) | field(c[1], 1) | field(c[2], 2); }
+    using Fields = std::array<std::uint64_t, 3>;  // of coordinates c - 1, c, c + 1 along an axis
+    static Fields fields_around(std::int64_t c, int axis) {
+        return {field(c - 1, axis), field(c, axis), field(c + 1, axis)};
+    }
+    template <typename Visit>
+    void for_each_with_key(std::uint64_t key, Visit&& visit) const {
+        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = chain_[static_cast<std::size_t>(g)].next)
+            if (chain_[static_cast<std::size_t>(g)].key == key) visit(g);
     }
     std::size_t bucket(std::uint64_t key) const {
         return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift_);
