@@ -3,6 +3,7 @@
 //
 //   build/bench/densest_point [--grains N] [--repeats R] [--engine-only]
 //                             [--lateral D] [--axial D] [--carrier L]
+//                             [--radius UM] [--rate G_MIN]
 //
 // Runs the point R times (default 5) with the work plane, caustic and steady
 // state (as the CLI does) and, alternating with those, with the engine alone
@@ -10,10 +11,11 @@
 // CPU time, the fast engine's work per grain (events, cell crossings, pair
 // predictions, grain steps) and the collided fractions, which must not change
 // whatever the cells. --lateral and --axial set the cells' edges in grain
-// diameters (default: the engine's, 16 and 2), to try other shapes; under
+// diameters (default: the engine's choice for the stream), to try other shapes; under
 // callgrind, run with --repeats 1 (docs/notes/2026-12-24-densest-point.md).
 // --carrier sets the carrier gas in L/min (default 2; 4 is the default case),
-// to check a change made for the densest point on a sparser stream.
+// to check a change made for the densest point on a sparser stream; --radius
+// (um, default 15) and --rate (g/min, default 50) likewise.
 #include <time.h>
 
 #include <algorithm>
@@ -85,6 +87,7 @@ int main(int argc, char** argv) {
     bool engine_only = false;
     engines::FastEngineTuning tuning;
     double carrier_l_min = 2.0;
+    double radius_um = 15.0, rate_g_min = 50.0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--grains" && i + 1 < argc)
@@ -99,10 +102,14 @@ int main(int argc, char** argv) {
             tuning.axial_edge_diameters = std::atof(argv[++i]);
         else if (a == "--carrier" && i + 1 < argc)
             carrier_l_min = std::atof(argv[++i]);
+        else if (a == "--radius" && i + 1 < argc)
+            radius_um = std::atof(argv[++i]);
+        else if (a == "--rate" && i + 1 < argc)
+            rate_g_min = std::atof(argv[++i]);
         else {
             std::fprintf(stderr,
                          "usage: densest_point [--grains N] [--repeats R] [--engine-only] [--lateral D] [--axial D] "
-                         "[--carrier L]\n");
+                         "[--carrier L] [--radius UM] [--rate G_MIN]\n");
             return 2;
         }
     }
@@ -110,6 +117,8 @@ int main(int argc, char** argv) {
     model::Case c = model::default_case();  // 15 um, 50 g/min, no gas
     c.powder.grains = grains;
     c.process.carrier_gas_m3_s = carrier_l_min * units::litre_per_min;
+    c.powder.radius_m = radius_um * units::um;
+    c.process.deposition_rate_kg_s = rate_g_min * units::gram_per_min;
     c.run.engine = model::EngineKind::fast;
     engines::FastEngine engine(tuning);
 
@@ -118,11 +127,13 @@ int main(int argc, char** argv) {
         if (!engine_only) full.push_back(run(c, engine, true));
         alone.push_back(run(c, engine, false));
     }
-    std::printf(
-        "densest point: 2 L/min, 15 um, 50 g/min, %lld grains, one thread, cells %g x %g x %g diameters, "
-        "median of %d\n",
-        static_cast<long long>(grains), tuning.lateral_edge_diameters, tuning.lateral_edge_diameters,
-        tuning.axial_edge_diameters, repeats);
+    const std::string cells =
+        tuning.lateral_edge_diameters || tuning.axial_edge_diameters
+            ? "cells " + std::to_string(tuning.lateral_edge_diameters.value_or(0.0)) + " x " +
+                  std::to_string(tuning.axial_edge_diameters.value_or(0.0)) + " diameters (0: the engine's choice)"
+            : "the engine's cells (engines::ballistic_cell_edges_diameters)";
+    std::printf("densest point: %g L/min, %g um, %g g/min, %lld grains, one thread, %s, median of %d\n", carrier_l_min,
+                radius_um, rate_g_min, static_cast<long long>(grains), cells.c_str(), repeats);
     std::printf("%-22s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "run", "wall s", "cpu s", "events", "touches", "walls",
                 "pairs", "g-steps", "f13", "f20");
     std::printf("%-22s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "", "/grain", "/grain", "/grain", "/grain", "/grain");

@@ -76,7 +76,11 @@ private:
 
 // The summary keys of results revision 3 (every one but the wall-clock ones
 // and results_revision itself, a version stamp that a change of the
-// summary's contents bumps while every number stays the same).
+// summary's contents bumps while every number stays the same), less the fast
+// engine's event count: a measure of its work, not of the stream, which its
+// cells change and nothing else does (FastEngine.CellShapeAndDriftChangeTheCostButNotTheResult;
+// removed when the cells were sized for the stream's density, with every other
+// digest as recorded before: docs/notes/2026-12-25-cells-by-density.md).
 const std::vector<std::string> summary_keys = {"grains",
                                                "seed",
                                                "engine",
@@ -93,7 +97,6 @@ const std::vector<std::string> summary_keys = {"grains",
                                                "steps",
                                                "grain_steps",
                                                "insertion_redraws",
-                                               "events",
                                                "grain_speed_m_s",
                                                "insertion_rate_per_s",
                                                "focus_depth_mm"};

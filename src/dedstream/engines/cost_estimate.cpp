@@ -103,18 +103,24 @@ double precision_limit_s(const model::Case& c, const inflow::LaunchSpeeds& speed
 }
 
 // Events per grain of the fast engine: entry, exit and a few touch predictions,
-// plus crossings of its cells (16 diameters across the axis, 2 along it): a
-// grain flies from its outlet across the axis, and gravity speeds it up
-// against the cells' drift.
+// plus crossings of its cells (without gas the engine's choice for the
+// stream's density, FastEngine's ballistic_cell_edges_diameters; with gas, as
+// calibrated against the runs with drag, 16 diameters across the axis and 2
+// along it): a grain flies from its outlet across the axis, and gravity speeds
+// it up against the cells' drift.
 // The cells are sized for the largest grain (a size distribution's r_max).
 double fast_events_per_grain(const model::Case& c, const inflow::LaunchSpeeds& speeds, double crossing_s) {
     const double d = 2.0 * model::SizeDistribution::of(c.powder).max_radius_m();
     const double v = speeds.typical_m_s();
+    const Vec3 cells = c.gas.model == model::GasModel::none
+                           ? ballistic_cell_edges_diameters(stream_grains_per_diameter(
+                                 inflow::insertion_rate_per_s(c.powder, c.process), d, v))
+                           : Vec3{16.0, 16.0, 2.0};
     const double head =
         c.nozzle.kind == model::NozzleKind::annular ? c.nozzle.annulus_outer_m : c.nozzle.radial_offset_m;
     const double sideways = 2.0 * head + v * std::sin(c.process.dispersion_rad) * crossing_s;
     const double along = 0.5 * standard_gravity_m_s2 * crossing_s * crossing_s;
-    return 6.0 + sideways / (16.0 * d) + along / (2.0 * d);
+    return 6.0 + sideways / (cells.x * d) + along / (cells.z * d);
 }
 
 // The contacts of a run, from the streams crossing each other (the outlets'

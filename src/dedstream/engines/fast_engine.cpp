@@ -46,9 +46,20 @@ Vec3 stream_drift(const model::Case& c, const inflow::ResolvedStream& stream) {
     return Vec3{0.0, 0.0, stream.speeds.typical_m_s() * std::cos(c.nozzle.inclination_rad)};
 }
 
-Vec3 cell_edges_in_diameters(const FastEngineTuning& t, bool drag) {
-    const double lateral = drag ? t.lateral_edge_diameters_with_drag : t.lateral_edge_diameters;
-    return {lateral, lateral, t.axial_edge_diameters};
+double grains_per_diameter(const model::Case& c, const inflow::ResolvedStream& stream) {
+    return stream_grains_per_diameter(stream.insertion_rate_per_s,
+                                      2.0 * model::SizeDistribution::of(c.powder).max_radius_m(),
+                                      stream.speeds.typical_m_s());
+}
+
+Vec3 cell_edges_in_diameters(const FastEngineTuning& t, bool drag, double grains_per_diameter) {
+    if (drag) {
+        const double lateral = t.lateral_edge_diameters_with_drag;
+        return {lateral, lateral, t.axial_edge_diameters.value_or(2.0)};
+    }
+    const Vec3 chosen = ballistic_cell_edges_diameters(grains_per_diameter);
+    const double lateral = t.lateral_edge_diameters.value_or(chosen.x);
+    return {lateral, lateral, t.axial_edge_diameters.value_or(chosen.z)};
 }
 
 // The event loop, over the grains' free paths: Paths is BallisticPaths
@@ -69,7 +80,7 @@ public:
           box_(domain_box_of(c)),
           source_(supply),
           stepper_(config_, observer),
-          grid_(cell_edges_in_diameters(tuning, Paths::under_drag) *
+          grid_(cell_edges_in_diameters(tuning, Paths::under_drag, grains_per_diameter(c, stream)) *
                     (2.0 * model::SizeDistribution::of(c.powder).max_radius_m()),
                 tuning.drift_m_s.value_or(stream_drift(c, stream)),
                 2 * std::min<std::size_t>(expected_in_flight(c, stream), static_cast<std::size_t>(supply.total())),
@@ -564,9 +575,19 @@ void FastRun<Paths>::release_free_grains_after_step() {
 
 }  // namespace
 
+Vec3 ballistic_cell_edges_diameters(double grains_per_diameter) {
+    constexpr double dense = 30.0;  // between the two measured regimes (23 and 46): see the header
+    return grains_per_diameter >= dense ? Vec3{16.0, 16.0, 2.0} : Vec3{48.0, 48.0, 4.0};
+}
+
+double stream_grains_per_diameter(double insertion_rate_per_s, double largest_diameter_m, double typical_speed_m_s) {
+    return insertion_rate_per_s * largest_diameter_m / std::max(typical_speed_m_s, 1e-9);
+}
+
 FastEngine::FastEngine(FastEngineTuning tuning) : tuning_(tuning) {
-    if (!(tuning_.lateral_edge_diameters >= 1.0) || !(tuning_.lateral_edge_diameters_with_drag >= 1.0) ||
-        !(tuning_.axial_edge_diameters >= 1.0))
+    auto at_least_one = [](const std::optional<double>& edge) { return !edge || *edge >= 1.0; };
+    if (!at_least_one(tuning_.lateral_edge_diameters) || !(tuning_.lateral_edge_diameters_with_drag >= 1.0) ||
+        !at_least_one(tuning_.axial_edge_diameters))
         throw std::invalid_argument("fast engine: cell edges must be at least one grain diameter");
     if (tuning_.drift_m_s && !(std::isfinite(tuning_.drift_m_s->x) && std::isfinite(tuning_.drift_m_s->y) &&
                                std::isfinite(tuning_.drift_m_s->z)))

@@ -28,11 +28,10 @@ namespace dedstream::engines {
 struct FastEngineTuning {
     // Cell edges in grain diameters, across the nozzle axis (x, y) and along
     // it (z). Each must be at least 1 (a cell edge no shorter than the contact
-    // distance). Defaults measured in bench/engine_compare: among cells that
-    // move with the stream grains move mostly sideways, so wide, flat cells
-    // cross least.
-    double lateral_edge_diameters = 16.0;
-    double axial_edge_diameters = 2.0;
+    // distance). Unset: chosen for the stream (ballistic_cell_edges_diameters;
+    // with drag, lateral_edge_diameters_with_drag and 2 along the axis).
+    std::optional<double> lateral_edge_diameters;
+    std::optional<double> axial_edge_diameters;
     // With gas drag a free path is renewed every few pieces, and each renewal
     // predicts the grain's touches with every grain in the 27 cells around it
     // again: narrower cells (bench/gas_cost, densest point, jets: 8 x 8 x 2
@@ -43,6 +42,20 @@ struct FastEngineTuning {
     // velocity at the outlets (its axial part).
     std::optional<Vec3> drift_m_s;
 };
+
+// The cells' edges in grain diameters (x, y across the axis, z along it) for
+// free paths without drag, from the stream's line density: the grains per
+// grain diameter of stream length, all outlets together (N_dot d / v, d the
+// largest grain's diameter, v the grains' typical speed). Among cells that
+// move with the stream grains move mostly sideways, so wide, flat cells cross
+// least; how wide pays depends on how many grains a cell then holds. Measured
+// with bench/densest_point (docs/notes/2026-12-25-cells-by-density.md): the
+// densest paper point (46 grains a diameter) is cheapest in 16 x 16 x 2 cells,
+// every stream of 23 or fewer in 48 x 48 x 4 (10-25 % less time than in
+// 16 x 16 x 2; the densest point 34 % more).
+Vec3 ballistic_cell_edges_diameters(double grains_per_diameter);
+// N_dot d / v, the argument above.
+double stream_grains_per_diameter(double insertion_rate_per_s, double largest_diameter_m, double typical_speed_m_s);
 
 class FastEngine final : public Engine {
 public:
