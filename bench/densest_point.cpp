@@ -127,11 +127,11 @@ int main(int argc, char** argv) {
         if (!engine_only) full.push_back(run(c, engine, true));
         alone.push_back(run(c, engine, false));
     }
-    const std::string cells =
-        tuning.lateral_edge_diameters || tuning.axial_edge_diameters
-            ? "cells " + std::to_string(tuning.lateral_edge_diameters.value_or(0.0)) + " x " +
-                  std::to_string(tuning.axial_edge_diameters.value_or(0.0)) + " diameters (0: the engine's choice)"
-            : "the engine's cells (engines::ballistic_cell_edges_diameters)";
+    const std::string cells = tuning.lateral_edge_diameters || tuning.axial_edge_diameters
+                                  ? "cells " + std::to_string(tuning.lateral_edge_diameters.value_or(0.0)) + " x " +
+                                        std::to_string(tuning.axial_edge_diameters.value_or(0.0)) +
+                                        " diameters (0: the engine's choice)"
+                                  : "the engine's cells (engines::ballistic_cell_edges_diameters)";
     std::printf("densest point: %g L/min, %g um, %g g/min, %lld grains, one thread, %s, median of %d\n", carrier_l_min,
                 radius_um, rate_g_min, static_cast<long long>(grains), cells.c_str(), repeats);
     std::printf("%-22s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "run", "wall s", "cpu s", "events", "touches", "walls",

@@ -81,24 +81,15 @@ private:
 // cells change and nothing else does (FastEngine.CellShapeAndDriftChangeTheCostButNotTheResult;
 // removed when the cells were sized for the stream's density, with every other
 // digest as recorded before: docs/notes/2026-12-25-cells-by-density.md).
-const std::vector<std::string> summary_keys = {"grains",
-                                               "seed",
-                                               "engine",
-                                               "insertion",
-                                               "timestep_factor",
-                                               "collided_fraction",
-                                               "collided_grains",
-                                               "standard_error",
-                                               "contacts",
-                                               "contacts_ended_by_exit",
-                                               "mean_rebound_deg",
-                                               "simulated_seconds",
-                                               "timestep_s",
-                                               "steps",
-                                               "grain_steps",
-                                               "insertion_redraws",
-                                               "grain_speed_m_s",
-                                               "insertion_rate_per_s",
+const std::vector<std::string> summary_keys = {"grains",           "seed",
+                                               "engine",           "insertion",
+                                               "timestep_factor",  "collided_fraction",
+                                               "collided_grains",  "standard_error",
+                                               "contacts",         "contacts_ended_by_exit",
+                                               "mean_rebound_deg", "simulated_seconds",
+                                               "timestep_s",       "steps",
+                                               "grain_steps",      "insertion_redraws",
+                                               "grain_speed_m_s",  "insertion_rate_per_s",
                                                "focus_depth_mm"};
 // The case keys of results revision 3, as they appear in summary.json's "case".
 const std::map<std::string, std::vector<std::string>> case_keys = {

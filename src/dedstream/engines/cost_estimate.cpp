@@ -113,8 +113,8 @@ double fast_events_per_grain(const model::Case& c, const inflow::LaunchSpeeds& s
     const double d = 2.0 * model::SizeDistribution::of(c.powder).max_radius_m();
     const double v = speeds.typical_m_s();
     const Vec3 cells = c.gas.model == model::GasModel::none
-                           ? ballistic_cell_edges_diameters(stream_grains_per_diameter(
-                                 inflow::insertion_rate_per_s(c.powder, c.process), d, v))
+                           ? ballistic_cell_edges_diameters(
+                                 stream_grains_per_diameter(inflow::insertion_rate_per_s(c.powder, c.process), d, v))
                            : Vec3{16.0, 16.0, 2.0};
     const double head =
         c.nozzle.kind == model::NozzleKind::annular ? c.nozzle.annulus_outer_m : c.nozzle.radial_offset_m;
