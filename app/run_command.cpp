@@ -173,7 +173,12 @@ void print_camera(const RunResult& r) {
                peak, image.grains, image.window_s * 1e3, io::short_number(image.grid.pixel_m / units::mm));
 }
 
-// The laser: per stand-off, what reaches it and the grains' state there.
+// " ± SE" to `decimals` places when the jackknife gave an error, else nothing.
+std::string plus_minus(double se, int decimals) {
+    return std::isfinite(se) ? fmt::format(" ± {:.{}f}", se, decimals) : "";
+}
+
+// The laser: per stand-off, what reaches it and the grains' state there (± the jackknife's standard errors).
 void print_laser(const RunResult& r) {
     if (!r.laser) return;
     const observe::LaserReport& l = *r.laser;
@@ -184,10 +189,12 @@ void print_laser(const RunResult& r) {
                io::short_number(c.m2), l.energy_balance);
     for (const observe::LaserPlane& p : l.planes)
         fmt::print(
-            "    at {:>4} mm: attenuation {:.4f} ({:.4g} W reach it), grains' T p10/p50/p90 {:.0f}/{:.0f}/{:.0f} K, "
-            "melted {:.4f} of their mass\n",
-            io::short_number(p.z_m / units::mm), p.attenuation, p.power_w, p.temperature_k.p10, p.temperature_k.p50,
-            p.temperature_k.p90, p.melted_mass_fraction);
+            "    at {:>4} mm: attenuation {:.4f}{} ({:.1f}{} W reach it), grains' T mean {:.0f}{} K, p10/p50/p90 "
+            "{:.0f}/{:.0f}{}/{:.0f} K, melted {:.4f}{} of their mass\n",
+            io::short_number(p.z_m / units::mm), p.attenuation, plus_minus(p.attenuation_se, 4), p.power_w,
+            plus_minus(p.power_se_w, 1), p.temperature_k.mean, plus_minus(p.temperature_se_k.mean, 0),
+            p.temperature_k.p10, p.temperature_k.p50, plus_minus(p.temperature_se_k.p50, 0), p.temperature_k.p90,
+            p.melted_mass_fraction, plus_minus(p.melted_mass_fraction_se, 4));
 }
 
 // Every measure per size class: grains, collided fractions, rebound, d86.

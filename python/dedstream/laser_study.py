@@ -7,14 +7,16 @@ is the summary's `laser` section (docs/guide/laser.md), read from points/<id>.js
 the physics is computed here: the attenuation 1 − P(s)/P at each stand-off, the crossing grains'
 temperature p50 / p90 and their melted mass fraction at the focus plane (the shallowest stand-off,
 13 mm), and the energy balance (the relative residual of P = P(s) + absorbed + scattered at the
-deepest plane). The summary gives these measures no standard errors; what the report says about
-noise rests on the paired runs (contacts on and off see the same grains).
+deepest plane). Summaries of results revision 9 on give each measure its delete-a-group jackknife
+standard error (over 10 stretches of consecutive grains: docs/theory/laser.md); older ones read
+as without errors (empty dicts), and what the report says about noise then rests on the paired
+runs alone (contacts on and off see the same grains).
 """
 
 import csv
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from . import io
 from .text import fmt_g, md_table, thousands
@@ -35,6 +37,11 @@ class LaserRun:
     melted: dict             # stand-off [mm] -> melted mass fraction
     energy_balance: float
     grains: int
+    # The standard errors, per stand-off as the measures (empty: a summary without them).
+    attenuation_se: dict = field(default_factory=dict)
+    temperature_p50_se: dict = field(default_factory=dict)
+    temperature_p90_se: dict = field(default_factory=dict)
+    melted_se: dict = field(default_factory=dict)
 
 
 def _number(x):
@@ -51,6 +58,15 @@ def _per_plane(obj, where, name):
     if not isinstance(obj, dict) or not obj:
         raise io.DataError(f"{where}: the summary's laser section has no {name}")
     return {float(k): _number(v) for k, v in obj.items()}
+
+
+def _errors(obj, member=None):
+    """{stand-off: standard error} of a summary's error section (nan where null; {} without one)."""
+    if not isinstance(obj, dict):
+        return {}
+    if member is None:
+        return {float(k): _number(v) for k, v in obj.items()}
+    return {float(k): _number((v or {}).get(member)) for k, v in obj.items()}
 
 
 def laser_runs(c):
@@ -72,7 +88,11 @@ def laser_runs(c):
             temperature_p90={float(k): _number((v or {}).get("p90")) for k, v in temps.items()},
             melted=_per_plane(la.get("melted_mass_fraction"), where, "melted_mass_fraction"),
             energy_balance=_number(la.get("energy_balance")),
-            grains=int(p.grains) if io.finite(p.grains) else 0))
+            grains=int(p.grains) if io.finite(p.grains) else 0,
+            attenuation_se=_errors(la.get("attenuation_standard_error")),
+            temperature_p50_se=_errors(la.get("grain_temperature_standard_error_k"), "p50"),
+            temperature_p90_se=_errors(la.get("grain_temperature_standard_error_k"), "p90"),
+            melted_se=_errors(la.get("melted_mass_fraction_standard_error"))))
     if not runs:
         raise io.DataError(f"{c.path}: no points")
     return runs
@@ -87,21 +107,28 @@ def optical_depth(a):
     return -math.log(1.0 - a) if math.isfinite(a) and 0.0 <= a < 1.0 else float("nan")
 
 
+# The table's measures per stand-off: (column stem, value dict, standard error dict) of a run.
+_TABLE = (("attenuation", lambda r: r.attenuation, lambda r: r.attenuation_se),
+          ("temperature_p50_k", lambda r: r.temperature_p50, lambda r: r.temperature_p50_se),
+          ("temperature_p90_k", lambda r: r.temperature_p90, lambda r: r.temperature_p90_se),
+          ("melted_mass_fraction", lambda r: r.melted, lambda r: r.melted_se))
+
+
 def write_laser_table(runs, path):
-    """laser/laser_table.csv: one row per run, every measure at every stand-off."""
+    """laser/laser_table.csv: one row per run, every measure at every stand-off and its standard error
+    ("attenuation_13mm", "attenuation_se_13mm"; nan for a summary without errors)."""
     so = standoffs(runs)
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(["deposition_rate_g_min", "power_w", "contacts"]
-                   + [f"{m}_{fmt_g(s)}mm" for s in so for m in ("attenuation", "temperature_p50_k",
-                                                                "temperature_p90_k", "melted_mass_fraction")]
+                   + [f"{m}{e}_{fmt_g(s)}mm" for s in so for m, _, _ in _TABLE for e in ("", "_se")]
                    + ["energy_balance"])
         for r in runs:
             row = [fmt_g(r.rate), fmt_g(r.power_w), "on" if r.contacts else "off"]
             for s in so:
-                row += [repr(r.attenuation.get(s, math.nan)), repr(r.temperature_p50.get(s, math.nan)),
-                        repr(r.temperature_p90.get(s, math.nan)), repr(r.melted.get(s, math.nan))]
+                for _, value, error in _TABLE:
+                    row += [repr(value(r).get(s, math.nan)), repr(error(r).get(s, math.nan))]
             w.writerow(row + [repr(r.energy_balance)])
     return path
 
@@ -186,10 +213,37 @@ def findings(runs):
                f"feed rates (contacts on)"
                + (f"; the hottest tenth (p90) arrives at {min(p90):.0f}–{max(p90):.0f} K at "
                   f"{fmt_g(powers[-1] / 1000)} kW" if p90 else ""))
+    said = _error_findings(runs, s0, pairs, top, ref_power)
+    if said:
+        out.append(said)
     eb = [abs(r.energy_balance) for r in runs if math.isfinite(r.energy_balance)]
     if eb:
         out.append(f"the energy balance closes to |residual| ≤ {max(eb):.1e} in every run")
     return out
+
+
+def _finite(values):
+    return [x for x in values if math.isfinite(x)]
+
+
+def _error_findings(runs, s0, pairs, top, ref_power):
+    """The sentence on the runs' own standard errors at s0 (None when the summaries have none)."""
+    a_se = _finite(r.attenuation_se.get(s0, math.nan) for r in runs)
+    m_se = _finite(r.melted_se.get(s0, math.nan) for r in runs)
+    if not a_se or not m_se:
+        return None
+    said = (f"the runs' own standard errors at {fmt_g(s0)} mm (delete-a-group jackknife over 10 stretches of "
+            f"grains) are {min(a_se):.4f}–{max(a_se):.4f} on the attenuation and {min(m_se):.4f}–{max(m_se):.4f} on "
+            f"the melted mass fraction")
+    on, off = pairs.get((top, ref_power), (None, None))
+    if on is not None and off is not None:
+        change = on.attenuation.get(s0, math.nan) - off.attenuation.get(s0, math.nan)
+        se = math.hypot(on.attenuation_se.get(s0, math.nan), off.attenuation_se.get(s0, math.nan))
+        if math.isfinite(change) and math.isfinite(se) and se > 0:
+            said += (f"; the collisions' change of the attenuation at {fmt_g(top)} g/min, {change:+.4f}, is "
+                     f"{abs(change) / se:.1f} times the two runs' errors in quadrature (so at least that many of "
+                     f"the difference's own: the paired runs share their grains' entries)")
+    return said
 
 
 def _case_words(c):
@@ -220,8 +274,9 @@ def laser_section(c):
          f"{', '.join(fmt_g(r) for r in sorted({r.rate for r in runs}))} g/min, each under laser powers "
          f"{', '.join(fmt_g(p / 1000) for p in sorted({r.power_w for r in runs}))} kW with contacts on and off. "
          "The six runs of a feed rate share one seed. Measures: the summary's `laser` section; cells are "
-         "contacts on / off. The summary gives them no standard errors. Table: `laser/laser_table.csv`; "
-         "figure: `laser.png`.", ""]
+         "contacts on / off" + ("; their standard errors are in the table and the figure's error bars"
+                                 if any(r.attenuation_se for r in runs) else ". The summaries give them no "
+                                 "standard errors") + ". Table: `laser/laser_table.csv`; figure: `laser.png`.", ""]
     header = ["ṁ [g/min]", "P [kW]", f"attenuation {fmt_g(s0)} mm", f"attenuation {fmt_g(deep)} mm",
               f"T p50 {fmt_g(s0)} mm [K]", f"T p90 {fmt_g(s0)} mm [K]", f"melted mass fraction {fmt_g(s0)} mm",
               "energy balance (on)"]

@@ -514,7 +514,8 @@ LASER_TAU_PER_RATE_20 = 0.022
 LASER_MELTED = {500: 0.001, 1000: 0.1, 2000: 0.22}
 
 
-def laser_summary(values):
+def laser_summary(values, errors=True):
+    """A laser study point's summary; errors=False: without the standard errors (before results revision 9)."""
     rate, power, contacts = float(values[RATE]), float(values["laser.power_w"]), values["contact.enabled"]
     on = contacts is True or contacts == "true"
     tau = LASER_TAU_PER_RATE * rate * (1.03 if on else 1.0)
@@ -527,6 +528,12 @@ def laser_summary(values):
              "energy_balance": -1e-6 * rate,
              "grain_temperature_k": {"13": temps, "20": {**temps, "p50": temps["p50"] + 100}},
              "melted_mass_fraction": {"13": melted, "20": melted + 0.03}}
+    if errors:   # results revision 9 on: the jackknife's standard errors
+        se = {"mean": 2.0, "p10": 0.0, "p50": 3.0 + 0.001 * power, "p90": 9.0}
+        laser.update({"jackknife_groups": 10,
+                      "attenuation_standard_error": {"13": 0.002 + 1e-4 * rate, "20": None},
+                      "grain_temperature_standard_error_k": {"13": se, "20": se},
+                      "melted_mass_fraction_standard_error": {"13": 0.003, "20": 0.004}})
     return {"collided_fraction": {"13": 0.4, "20": 0.6}, "standard_error": {"13": 0.01, "20": 0.01},
             "laser": laser, "grain_speed_m_s": 9.43, "wall_seconds": 0.5}
 

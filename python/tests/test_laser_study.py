@@ -127,3 +127,47 @@ def test_the_command_line_draws_the_study_and_writes_its_table(root, tmp_path):
     default = run_cli(root, "--out", tmp_path / "default", "--dpi", "50", "--figures", "4")
     assert default.returncode == 0, default.stderr
     assert not (tmp_path / "default" / "laser.png").exists()
+
+
+def test_the_standard_errors_are_read_tabulated_and_told(campaign, tmp_path):
+    runs = ls.laser_runs(campaign)
+    r = next(r for r in runs if r.rate == 50 and r.power_w == 1000 and r.contacts)
+    assert r.attenuation_se[13.0] == pytest.approx(0.007)
+    assert math.isnan(r.attenuation_se[20.0])                  # null in the summary
+    assert r.melted_se == {13.0: 0.003, 20.0: 0.004}
+    assert r.temperature_p50_se[13.0] == pytest.approx(4.0) and r.temperature_p90_se[20.0] == 9.0
+    path = ls.write_laser_table(runs, str(tmp_path / "laser_table.csv"))
+    with open(path, encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert float(rows[0]["attenuation_se_13mm"]) == pytest.approx(0.003)   # 10 g/min
+    assert float(rows[0]["melted_mass_fraction_se_20mm"]) == 0.004
+    assert math.isnan(float(rows[0]["attenuation_se_20mm"]))
+    text = "\n".join(ls.laser_section(campaign))
+    assert "their standard errors are in the table and the figure's error bars" in text
+    assert "are 0.0030–0.0070 on the attenuation and 0.0030–0.0030 on the melted mass fraction" in text
+    change = math.exp(-0.0098 * 50) - math.exp(-0.0098 * 1.03 * 50)
+    assert f"at 50 g/min, {change:+.4f}, is {change / math.hypot(0.007, 0.007):.1f} times" in text
+
+
+def test_the_figure_draws_the_errors_as_bars_and_older_summaries_without(campaign, tmp_path):
+    runs = ls.laser_runs(campaign)
+    figure = laser_figure.draw(runs)
+    a, b = figure.axes[0], figure.axes[1]
+    bars = [c for c in a.collections if type(c).__name__ == "LineCollection"]
+    assert len(bars) == 2          # 13 mm, contacts on and off (20 mm has none)
+    segment = bars[0].get_segments()[-1]   # 50 g/min: attenuation ± 0.007
+    assert segment[1][1] - segment[0][1] == pytest.approx(2 * 0.007)
+    assert len(a.lines) == 4       # the lines as without errors
+    assert len([c for c in b.collections if type(c).__name__ == "LineCollection"]) == 6
+    assert "Error bars: ± each run's delete-a-group jackknife standard error" in figure.texts[-1].get_text()
+    laser_figure.style.pyplot().close(figure)
+    synthetic.write_study(str(tmp_path), "laser", synthetic.LASER_AXES,
+                          lambda values: synthetic.laser_summary(values, errors=False))
+    old = ls.laser_runs(io.read_reproduce(str(tmp_path)).campaigns["laser"])
+    assert all(not r.attenuation_se and not r.melted_se for r in old)
+    figure = laser_figure.draw(old)
+    assert not [c for c in figure.axes[0].collections if type(c).__name__ == "LineCollection"]
+    assert "No error bars" in figure.texts[-1].get_text()
+    laser_figure.style.pyplot().close(figure)
+    assert "The summaries give them no standard errors" in "\n".join(
+        ls.laser_section(io.read_reproduce(str(tmp_path)).campaigns["laser"]))

@@ -38,7 +38,11 @@ class SlabStore;  // slabs.hpp
 // (camera.width14_standard_error_mm; every earlier number unchanged, but
 // stored points without them would leave the sweep's column and the
 // calibration's model errors empty).
-inline constexpr int results_revision = 8;
+// 9: the laser's measures gain their jackknife standard errors
+// (laser.attenuation_standard_error and its kin; every earlier number
+// unchanged, but stored points without them would leave the sweep's
+// laser_*_se columns empty).
+inline constexpr int results_revision = 9;
 
 struct StandoffResult {
     double standoff_m = 0.0;

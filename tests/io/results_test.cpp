@@ -502,6 +502,31 @@ TEST(ResultsSummaryJson, CameraWidthsCarryTheirStandardErrors) {
     EXPECT_TRUE(errors["20"].is_null());    // below it: no shadow
 }
 
+// The laser's measures and their standard errors, keyed by the same planes.
+TEST(ResultsSummaryJson, LaserMeasuresCarryTheirStandardErrors) {
+    model::Case c = model::default_case();
+    c.powder.grains = 300;
+    c.laser.power_w = 1000.0;
+    const RunResult r = run_case(c);
+    ASSERT_TRUE(r.laser.has_value());
+    const nlohmann::ordered_json j = summary_json(r)["laser"];
+    EXPECT_EQ(j["jackknife_groups"].get<int>(), observe::laser_jackknife_groups);
+    ASSERT_EQ(r.laser->planes.size(), 2u);
+    for (std::size_t k = 0; k < r.laser->planes.size(); ++k) {
+        const observe::LaserPlane& p = r.laser->planes[k];
+        const std::string z = k == 0 ? "13" : "20";  // the default stand-offs
+        EXPECT_EQ(j["attenuation_standard_error"][z].get<double>(), p.attenuation_se) << z;
+        EXPECT_EQ(j["power_at_plane_standard_error_w"][z].get<double>(), p.power_se_w) << z;
+        EXPECT_EQ(j["absorbed_standard_error_w"][z].get<double>(), p.absorbed_se_w) << z;
+        EXPECT_EQ(j["scattered_standard_error_w"][z].get<double>(), p.scattered_se_w) << z;
+        EXPECT_EQ(j["melted_mass_fraction_standard_error"][z].get<double>(), p.melted_mass_fraction_se) << z;
+        EXPECT_EQ(j["grain_temperature_standard_error_k"][z]["mean"].get<double>(), p.temperature_se_k.mean) << z;
+        EXPECT_EQ(j["grain_temperature_standard_error_k"][z]["p50"].get<double>(), p.temperature_se_k.p50) << z;
+        EXPECT_GT(p.attenuation_se, 0.0) << z;
+        EXPECT_LT(p.attenuation_se, 0.1 * p.attenuation) << z;
+    }
+}
+
 // The fractions are fractions of the grains: collided_grains / grains.
 TEST(ResultsSummaryJson, FractionsAreCollidedOverGrains) {
     const auto j = summary_json(small_run());

@@ -59,7 +59,9 @@ TEST(SweepRunner, WritesOneRowPerPointWithTheDocumentedColumns) {
     for (const char* c :
          {"d86_mm@13", "d86_mm_se@13", "d4sigma_mm@20", "centroid_x_mm@13", "centroid_y_mm_se@20", "eta_1mm@13",
           "eta_0.5mm_se@20", "mass_fraction@20", "camera_width14_mm@13", "camera_width14_mm_se@13",
-          "laser_attenuation@20", "laser_temperature_p90_k@13", "laser_energy_balance", "waist_z_mm", "waist_d86_mm"})
+          "laser_attenuation@20", "laser_attenuation_se@20", "laser_power_at_plane_w_se@13",
+          "laser_melted_mass_fraction_se@13", "laser_temperature_p90_k@13", "laser_temperature_p50_k_se@20",
+          "laser_energy_balance", "waist_z_mm", "waist_d86_mm"})
         EXPECT_NE(std::find(columns.begin(), columns.end(), c), columns.end()) << c;
     const auto d86_13 =
         static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "d86_mm@13") - columns.begin());

@@ -4,8 +4,9 @@
 power (the attenuation does not depend on the power: the runs of a rate share their grains);
 (b) the melted mass fraction, (c) the median and (d) the 90th-percentile arrival temperature at
 the focus plane (13 mm) against the laser power, one colour per feed rate. Contacts on: solid
-lines and filled markers; off: dashed lines and open markers. No error bars: the summary gives the
-laser's measures no standard errors.
+lines and filled markers; off: dashed lines and open markers. Error bars: ± each run's
+delete-a-group jackknife standard error (summaries of results revision 9 on; older ones draw
+without).
 """
 
 import math
@@ -39,13 +40,19 @@ def laser(source, out=None, dpi=style.PNG_DPI, formats=style.FORMATS, log=style.
     return paths
 
 
-def _line(ax, xs, ys, colour, contacts, label):
-    pts = [(x, y) for x, y in zip(xs, ys) if math.isfinite(y)]
+def _line(ax, xs, ys, colour, contacts, label, errors=None):
+    """The line of (x, y) where y is finite, with ± errors (one per point, nan: none) as bars without caps."""
+    errors = errors if errors is not None else [math.nan] * len(ys)
+    pts = [(x, y, e) for x, y, e in zip(xs, ys, errors) if math.isfinite(y)]
     if not pts:
         return
     ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour, linestyle="-" if contacts else "--",
             marker="o" if contacts else "s", markersize=MARKER_PT, markerfacecolor=colour if contacts else "white",
             label=label)
+    bars = [p for p in pts if math.isfinite(p[2])]
+    if bars:
+        ax.errorbar([p[0] for p in bars], [p[1] for p in bars], yerr=[p[2] for p in bars], fmt="none",
+                    ecolor=colour, elinewidth=0.8, capsize=0)
 
 
 def draw(runs):
@@ -64,22 +71,24 @@ def draw(runs):
         for contacts in (True, False):
             sel = sorted((r for r in runs if r.power_w == ref_power and r.contacts == contacts), key=lambda r: r.rate)
             _line(a, [r.rate for r in sel], [r.attenuation.get(s, math.nan) for r in sel], colour, contacts,
-                  f"{style.fmt_g(s)} mm" if contacts else None)
+                  f"{style.fmt_g(s)} mm" if contacts else None, [r.attenuation_se.get(s, math.nan) for r in sel])
     a.set_xlabel("feed rate ṁ [g/min]")
     a.set_ylabel("attenuation 1 − P(s)/P [–]")
     a.set_title(f"(a) attenuation, P = {style.fmt_g(ref_power / 1000)} kW")
     a.legend(title="stand-off", loc="upper left", frameon=False)
-    for ax, what, label, title in ((b, lambda r: r.melted, "melted mass fraction [–]", "melted mass fraction"),
-                                   (cc, lambda r: r.temperature_p50, "arrival temperature p50 [K]",
-                                    "median arrival temperature"),
-                                   (d, lambda r: r.temperature_p90, "arrival temperature p90 [K]",
-                                    "90th-percentile arrival temperature")):
+    for ax, what, error, label, title in ((b, lambda r: r.melted, lambda r: r.melted_se, "melted mass fraction [–]",
+                                           "melted mass fraction"),
+                                          (cc, lambda r: r.temperature_p50, lambda r: r.temperature_p50_se,
+                                           "arrival temperature p50 [K]", "median arrival temperature"),
+                                          (d, lambda r: r.temperature_p90, lambda r: r.temperature_p90_se,
+                                           "arrival temperature p90 [K]", "90th-percentile arrival temperature")):
         for i, rate in enumerate(rates):
             colour = style.SERIES_COLOURS[i % style.MAX_SERIES]
             for contacts in (True, False):
                 sel = sorted((r for r in runs if r.rate == rate and r.contacts == contacts), key=lambda r: r.power_w)
                 _line(ax, [r.power_w / 1000 for r in sel], [what(r).get(s0, math.nan) for r in sel], colour,
-                      contacts, f"{style.fmt_g(rate)} g/min" if contacts else None)
+                      contacts, f"{style.fmt_g(rate)} g/min" if contacts else None,
+                      [error(r).get(s0, math.nan) for r in sel])
         ax.set_xlabel("laser power P [kW]")
         ax.set_ylabel(label)
         ax.set_title(f"({'bcd'[[b, cc, d].index(ax)]}) {title}, {style.fmt_g(s0)} mm")
@@ -92,5 +101,7 @@ def draw(runs):
     grains = sorted({r.grains for r in runs})
     style.add_caption(figure, f"The default case with the laser: {len(runs)} runs of "
                       f"{', '.join(style.fmt_g(g) for g in grains)} grains; the runs of one feed rate share their "
-                      "grains. No error bars: the summary gives the laser's measures no standard errors.")
+                      "grains. " + ("Error bars: ± each run's delete-a-group jackknife standard error (10 "
+                                    "stretches of consecutive grains)." if any(r.attenuation_se for r in runs) else
+                                    "No error bars: the summaries give the laser's measures no standard errors."))
     return figure

@@ -250,19 +250,34 @@ nlohmann::ordered_json laser_json(const observe::LaserReport& l, const RunResult
         for (const observe::LaserPlane& p : l.planes) o[exact_number(p.z_m, units::mm)] = value(p);
         return o;
     };
+    const auto percentiles = [](const observe::Percentiles& t) {
+        return nlohmann::ordered_json{{"mean", number_or_null(t.mean)},
+                                      {"p10", number_or_null(t.p10)},
+                                      {"p50", number_or_null(t.p50)},
+                                      {"p90", number_or_null(t.p90)}};
+    };
+    // Each measure, then its delete-a-group jackknife standard error (null without groups).
+    j["jackknife_groups"] = l.groups;
     j["attenuation"] = per_plane([](const observe::LaserPlane& p) { return number_or_null(p.attenuation); });
+    j["attenuation_standard_error"] =
+        per_plane([](const observe::LaserPlane& p) { return number_or_null(p.attenuation_se); });
     j["power_at_plane_w"] = per_plane([](const observe::LaserPlane& p) { return number_or_null(p.power_w); });
+    j["power_at_plane_standard_error_w"] =
+        per_plane([](const observe::LaserPlane& p) { return number_or_null(p.power_se_w); });
     j["absorbed_w"] = per_plane([](const observe::LaserPlane& p) { return number_or_null(p.absorbed_w); });
+    j["absorbed_standard_error_w"] =
+        per_plane([](const observe::LaserPlane& p) { return number_or_null(p.absorbed_se_w); });
     j["scattered_w"] = per_plane([](const observe::LaserPlane& p) { return number_or_null(p.scattered_w); });
+    j["scattered_standard_error_w"] =
+        per_plane([](const observe::LaserPlane& p) { return number_or_null(p.scattered_se_w); });
     j["energy_balance"] = number_or_null(l.energy_balance);
-    j["grain_temperature_k"] = per_plane([](const observe::LaserPlane& p) {
-        return nlohmann::ordered_json{{"mean", number_or_null(p.temperature_k.mean)},
-                                      {"p10", number_or_null(p.temperature_k.p10)},
-                                      {"p50", number_or_null(p.temperature_k.p50)},
-                                      {"p90", number_or_null(p.temperature_k.p90)}};
-    });
+    j["grain_temperature_k"] = per_plane([&](const observe::LaserPlane& p) { return percentiles(p.temperature_k); });
+    j["grain_temperature_standard_error_k"] =
+        per_plane([&](const observe::LaserPlane& p) { return percentiles(p.temperature_se_k); });
     j["melted_mass_fraction"] =
         per_plane([](const observe::LaserPlane& p) { return number_or_null(p.melted_mass_fraction); });
+    j["melted_mass_fraction_standard_error"] =
+        per_plane([](const observe::LaserPlane& p) { return number_or_null(p.melted_mass_fraction_se); });
     if (!r.size_classes.empty()) {
         nlohmann::ordered_json classes = nlohmann::ordered_json::array();
         for (std::size_t k = 0; k < r.size_classes.size(); ++k) {

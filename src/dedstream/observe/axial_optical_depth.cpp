@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/observe/jackknife.hpp"
 
 namespace dedstream::observe {
 
@@ -33,6 +34,33 @@ bool AxialOpticalDepth::over_pixels(const Flight& f, double& ta, double& tb) con
     return ta <= tb;
 }
 
+namespace {
+
+// What a sample in layer l adds to the optical depth above a plane at z, as
+// optical_depth(ix, iy, z) reads the layers: in full above the plane's layer,
+// in proportion in it.
+struct PlaneReach {
+    int full_below = 0;  // layers l < this count in full
+    int partial = -1;    // and this one (-1: none) times share
+    double share = 0.0;
+    double of(int layer) const { return layer < full_below ? 1.0 : layer == partial ? share : 0.0; }
+};
+
+PlaneReach reach_of(double z, double layer_m, int layers) {
+    PlaneReach r;
+    if (!(z > 0.0)) return r;
+    const double u = z / layer_m;
+    if (!(u < layers)) {
+        r.full_below = layers;
+        return r;
+    }
+    r.full_below = r.partial = static_cast<int>(u);
+    r.share = u - static_cast<double>(r.partial);
+    return r;
+}
+
+}  // namespace
+
 void AxialOpticalDepth::finish(double averaging_time_s) {
     averaging_time_ = averaging_time_s;
 
@@ -40,17 +68,38 @@ void AxialOpticalDepth::finish(double averaging_time_s) {
     const std::size_t plane = n * n;
     own_.assign(plane * static_cast<std::size_t>(layers_), 0.0);
     top_.assign(plane * static_cast<std::size_t>(layers_ + 1), 0.0);
+    // The jackknife's groups of consecutive grain numbers, and each one's own
+    // optical depth at the group planes only (G x planes x pixels, not G grids).
+    const std::int64_t numbers = rec_.grains();
+    const std::size_t watched = s_.group_planes_m.size();
+    groups_ =
+        watched > 0 && numbers > 0 ? static_cast<int>(std::min<std::int64_t>(std::max(s_.groups, 0), numbers)) : 0;
+    group_grains_.assign(static_cast<std::size_t>(groups_), 0);
+    for (std::int64_t g = 0; groups_ > 0 && g < numbers; ++g) ++group_grains_[jackknife_group(g, groups_, numbers)];
+    group_depth_.assign(static_cast<std::size_t>(groups_) * watched * plane, 0.0);
+    std::vector<PlaneReach> reach;
+    for (double z : s_.group_planes_m) reach.push_back(reach_of(z, s_.layer_m, layers_));
     const double per_sample = s_.sample_interval_s / (averaging_time_s * s_.pixel_m * s_.pixel_m);
     for (const Flight& f : rec_.flights()) {  // by grain, then time
         const double r = rec_.radius_m(f.grain);
         const double weight = s_.extinction_efficiency * pi * r * r * per_sample;
+        double* own_group =
+            groups_ > 0
+                ? &group_depth_[static_cast<std::size_t>(jackknife_group(f.grain, groups_, numbers)) * watched * plane]
+                : nullptr;
         for_each_sample(f, [&](double, const Vec3& p) {
             int ix = 0, iy = 0;
             const int iz = layer_index(p.z);
             if (!pixel_of(p, ix, iy) || iz < 0) return;
             const double spread = ray_scale(p.z);  // the pixel's area at z: s^2 dxi deta
-            own_[static_cast<std::size_t>(iz) * plane + static_cast<std::size_t>(iy) * n +
-                 static_cast<std::size_t>(ix)] += weight / (spread * spread);
+            const double tau = weight / (spread * spread);
+            const std::size_t pixel = static_cast<std::size_t>(iy) * n + static_cast<std::size_t>(ix);
+            own_[static_cast<std::size_t>(iz) * plane + pixel] += tau;
+            if (!own_group) return;
+            for (std::size_t k = 0; k < watched; ++k) {
+                const double share = reach[k].of(iz);
+                if (share > 0.0) own_group[k * plane + pixel] += tau * share;
+            }
         });
     }
     for (std::size_t iz = 0; iz < static_cast<std::size_t>(layers_); ++iz)

@@ -35,6 +35,10 @@ public:
         double sample_interval_s = 0;
         double extinction_efficiency = 1;      // Q
         double focus_z_m = 0, rayleigh_m = 0;  // the rays' s(z); z_R = 0: s = 1
+        // The jackknife's: the planes at which each group of grains' own
+        // optical depth is kept (the laser's stand-offs), and the groups.
+        std::vector<double> group_planes_m;
+        int groups = 0;
     };
     // Reads `flights` (which must outlive it) after the run.
     AxialOpticalDepth(const Settings& s, const FlightRecorder& flights);
@@ -78,6 +82,19 @@ public:
     const Settings& settings() const { return s_; }
     double averaging_time_s() const { return averaging_time_; }
 
+    // The jackknife's groups (at most the grain numbers; 0 without planes):
+    // grain g of the recorder's N numbers is in group jackknife_group(g, groups, N).
+    int groups() const { return groups_; }
+    // The grain numbers in group k (its share of the averaging time: numbers / N).
+    std::int64_t group_grains(int k) const { return group_grains_[static_cast<std::size_t>(k)]; }
+    // Group k's own optical depth above group plane p, per pixel (row-major,
+    // y then x): its grains' share of optical_depth(ix, iy, z_p), the same
+    // layers in full and in proportion, to round-off.
+    const double* group_depth(int k, std::size_t p) const {
+        const std::size_t plane = static_cast<std::size_t>(pixels_) * static_cast<std::size_t>(pixels_);
+        return group_depth_.data() + (static_cast<std::size_t>(k) * s_.group_planes_m.size() + p) * plane;
+    }
+
     using Flight = FlightRecorder::Flight;
     // The part [ta, tb] of a flight that can be over the pixels (most of a
     // stream's paths are not: they pass the beam only near the focus): over
@@ -97,6 +114,9 @@ private:
     // Per layer, per pixel (row-major, y then x): the optical depth at the
     // layer's top and the layer's own.
     std::vector<double> top_, own_;
+    int groups_ = 0;
+    std::vector<std::int64_t> group_grains_;
+    std::vector<double> group_depth_;  // [(group * group planes + plane) * pixels^2 + pixel]
 };
 
 template <typename F>

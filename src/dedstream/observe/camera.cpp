@@ -105,20 +105,6 @@ double width14_of_row(const double* row, std::int64_t columns, double pixel_m) {
     return static_cast<double>(hi - lo + 1) * pixel_m;
 }
 
-double jackknife_standard_error(const std::vector<double>& leave_one_out) {
-    const auto n = static_cast<double>(leave_one_out.size());
-    if (leave_one_out.size() < 2) return std::numeric_limits<double>::quiet_NaN();
-    double mean = 0.0;
-    for (double w : leave_one_out) {
-        if (!std::isfinite(w)) return std::numeric_limits<double>::quiet_NaN();
-        mean += w;
-    }
-    mean /= n;
-    double squares = 0.0;
-    for (double w : leave_one_out) squares += (w - mean) * (w - mean);
-    return std::sqrt((n - 1.0) / n * squares);
-}
-
 double CameraImage::integral_m2() const {
     double sum = 0.0;
     for (double t : optical_depth) sum += t;
@@ -296,7 +282,7 @@ CameraImage render_camera(const FlightRecorder& rec, const CameraGrid& grid, dou
     group_rows.groups = static_cast<int>(std::min<std::int64_t>(std::max(groups, 1), grains));
     const auto group_of = [&](std::int64_t grain) {
         const auto position = std::lower_bound(chosen.begin(), chosen.end(), grain) - chosen.begin();
-        return static_cast<int>(position * group_rows.groups / grains);
+        return jackknife_group(position, group_rows.groups, grains);
     };
     // The imaged grains' flights in the order of grains and time (the finished recorder's), whatever order the
     // engine reported them in; so each group's flights are consecutive.

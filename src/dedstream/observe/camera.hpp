@@ -25,6 +25,7 @@
 #include "dedstream/core/vec3.hpp"
 #include "dedstream/model/case.hpp"
 #include "dedstream/observe/flight_recorder.hpp"
+#include "dedstream/observe/jackknife.hpp"  // jackknife_standard_error
 
 namespace dedstream::observe {
 
@@ -107,10 +108,6 @@ CameraImage render_camera(const FlightRecorder& flights, const CameraGrid& grid,
 // The width at 14 % of the row's largest tau: from the outer edge of the outermost
 // pixel at or above it to the other's (NaN for a row without shadow).
 double width14_of_row(const double* row, std::int64_t columns, double pixel_m);
-
-// The delete-a-group jackknife's standard error, sqrt((G - 1) / G sum (w_g - mean w)^2),
-// of the leave-one-out values w_g (NaN with fewer than two, or one not finite).
-double jackknife_standard_error(const std::vector<double>& leave_one_out);
 
 // Adds weight * (time over each pixel) of the path p(s) = a + b s + c s^2 / 2,
 // s in [0, duration] (x and z only), to `image`: exact, from the instants the

@@ -7,6 +7,7 @@
 #include "dedstream/core/constants.hpp"
 #include "dedstream/core/parallel.hpp"
 #include "dedstream/core/sphere.hpp"
+#include "dedstream/observe/jackknife.hpp"
 
 namespace dedstream::observe {
 
@@ -111,6 +112,128 @@ Percentiles weighted_percentiles(std::vector<std::pair<double, double>> values) 
     return out;
 }
 
+// A crossing grain's temperature, its mass and its jackknife group.
+struct Crossing {
+    double temperature_k, mass_kg;
+    int group;
+};
+
+// The mass-weighted percentiles of the crossings without group `left_out`,
+// from crossings sorted by (temperature, mass) as weighted_percentiles sorts
+// them: the same quantile rule (the first value whose cumulative weight
+// reaches q of the total).
+Percentiles percentiles_without(const std::vector<Crossing>& sorted, int left_out) {
+    Percentiles out{nan, nan, nan, nan};
+    double total = 0.0, sum = 0.0;
+    const Crossing* last = nullptr;
+    for (const Crossing& x : sorted)
+        if (x.group != left_out) {
+            total += x.mass_kg;
+            sum += x.temperature_k * x.mass_kg;
+            last = &x;
+        }
+    if (!(total > 0.0)) return out;
+    out.mean = sum / total;
+    out.p10 = out.p50 = out.p90 = last->temperature_k;
+    double* const quantiles[] = {&out.p10, &out.p50, &out.p90};
+    const double q[] = {0.1, 0.5, 0.9};
+    int next = 0;
+    double below = 0.0;
+    for (const Crossing& x : sorted) {
+        if (x.group == left_out) continue;
+        below += x.mass_kg;
+        while (next < 3 && below >= q[next] * total) *quantiles[next++] = x.temperature_k;
+        if (next == 3) break;
+    }
+    return out;
+}
+
+// sum over the groups but `left_out` of per_group.
+double sum_without(const std::vector<double>& per_group, int left_out) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < per_group.size(); ++k)
+        if (static_cast<int>(k) != left_out) sum += per_group[k];
+    return sum;
+}
+
+// The share of the averaging time the grains but group k's stand for: N / (N - n_k) rescales their shadow to a
+// time average over that shorter time (a run of those grains alone, at the same rate, would last it).
+double time_rescale(const AxialOpticalDepth& depth, int k) {
+    const auto numbers = static_cast<double>(depth.recorder().grains());
+    return numbers / (numbers - static_cast<double>(depth.group_grains(k)));
+}
+
+// The power reaching stand-off s through the shadow of every group but k
+// (plane p of the depth's group planes), as make_laser_report integrates
+// the full shadow.
+double power_without_group(const ShadowedBeam& light, const AxialOpticalDepth& depth, double s, std::size_t p, int k) {
+    const int n = depth.pixels();
+    const double scale = light.scale_at(s), spread = depth.ray_scale(s);
+    const double area = depth.pixel_m() * depth.pixel_m() * spread * spread;
+    const double rescale = time_rescale(depth, k);
+    const double* own = depth.group_depth(k, p);
+    double power = 0.0;
+    for (int iy = 0; iy < n; ++iy)
+        for (int ix = 0; ix < n; ++ix) {
+            const double tau =
+                depth.optical_depth(ix, iy, s) -
+                own[static_cast<std::size_t>(iy) * static_cast<std::size_t>(n) + static_cast<std::size_t>(ix)];
+            power += scale * light.unshadowed(ix, iy, s) * std::exp(-tau * rescale) * area;
+        }
+    return power;
+}
+
+// Whether the depth kept its groups' optical depth at exactly these stand-offs.
+bool groups_at(const AxialOpticalDepth& depth, const std::vector<double>& standoffs) {
+    return depth.groups() >= 2 && depth.settings().group_planes_m == standoffs;
+}
+
+// The shadow's errors at plane k: the attenuation without each group, from
+// the groups' own depth at the plane. The extinction without it is what the
+// others take out of the beam above the plane, P0 - P(s) but for the
+// integration's residual (energy_balance): the full extinction moved by the
+// change in the power that reaches the plane (its grains' own share, in the
+// full shadow's light, would miss that without them the others stand in
+// more light).
+void shadow_errors(LaserPlane& plane, const ShadowedBeam& light, const AxialOpticalDepth& depth, std::size_t k,
+                   double power_w, double absorbed_share) {
+    LaserPlane::LeaveOneOut& out = plane.leave_one_out;
+    for (int g = 0; g < depth.groups(); ++g) {
+        const double power = power_without_group(light, depth, plane.z_m, k, g);
+        out.attenuation.push_back(1.0 - power / power_w);
+        out.extinct_w.push_back(plane.extinct_w + (plane.power_w - power));
+    }
+    plane.attenuation_se = jackknife_standard_error(out.attenuation);
+    plane.power_se_w = power_w * plane.attenuation_se;
+    plane.extinct_se_w = jackknife_standard_error(out.extinct_w);
+    plane.absorbed_se_w = absorbed_share * plane.extinct_se_w;
+    plane.scattered_se_w = plane.extinct_se_w - plane.absorbed_se_w;
+}
+
+// The grains' errors: their temperatures' and melt fraction without each
+// group of crossing grains (the light they heated in is the full shadow's).
+void crossing_errors(LaserPlane& plane, std::vector<Crossing> crossings, const std::vector<double>& mass_by_group,
+                     const std::vector<double>& melted_by_group) {
+    LaserPlane::LeaveOneOut& out = plane.leave_one_out;
+    std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) {
+        return a.temperature_k != b.temperature_k ? a.temperature_k < b.temperature_k : a.mass_kg < b.mass_kg;
+    });
+    const auto groups = static_cast<int>(mass_by_group.size());
+    for (int g = 0; g < groups; ++g) {
+        out.temperature_k.push_back(percentiles_without(crossings, g));
+        const double mass = sum_without(mass_by_group, g);
+        out.melted_mass_fraction.push_back(mass > 0.0 ? sum_without(melted_by_group, g) / mass : nan);
+    }
+    const auto error_of = [&](double Percentiles::*member) {
+        std::vector<double> values;
+        for (const Percentiles& p : out.temperature_k) values.push_back(p.*member);
+        return jackknife_standard_error(values);
+    };
+    plane.temperature_se_k = {error_of(&Percentiles::mean), error_of(&Percentiles::p10), error_of(&Percentiles::p50),
+                              error_of(&Percentiles::p90)};
+    plane.melted_mass_fraction_se = jackknife_standard_error(out.melted_mass_fraction);
+}
+
 }  // namespace
 
 AxialOpticalDepth::Settings laser_depth_settings(const model::Case& c, double grain_speed_m_s) {
@@ -130,6 +253,8 @@ AxialOpticalDepth::Settings laser_depth_settings(const model::Case& c, double gr
     s.layer_m = 0.1 * units::mm;
     s.sample_interval_s = 0.5 * std::min(s.pixel_m * spread, s.layer_m) / std::max(grain_speed_m_s, 0.1);
     s.extinction_efficiency = c.laser.extinction_efficiency;
+    s.group_planes_m = c.domain.standoffs_m;
+    s.groups = laser_jackknife_groups;
     return s;
 }
 
@@ -142,6 +267,8 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
     const std::size_t planes = standoffs.size();
     LaserReport r;
     r.power_w = c.laser.power_w;
+    const bool with_errors = groups_at(depth, standoffs);
+    r.groups = with_errors ? depth.groups() : 0;
     r.pixels = depth.pixels();
     r.pixel_m = depth.pixel_m();
 
@@ -248,6 +375,9 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
         }
     });
 
+    // The jackknife's per-group sums beside the full ones (which keep their order: grain by grain).
+    const auto groups = static_cast<std::size_t>(r.groups);
+    const auto group_of = [&](std::int64_t g) { return jackknife_group(g, r.groups, grains); };
     for (std::size_t k = 0; k < planes; ++k) {
         LaserPlane& p = r.planes[k];
         for (std::int64_t g = 0; g < grains; ++g)
@@ -255,8 +385,11 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
         const double absorbed_share = std::min(c.powder.absorptivity / q, 1.0);
         p.absorbed_w = absorbed_share * p.extinct_w;
         p.scattered_w = p.extinct_w - p.absorbed_w;
+        if (with_errors) shadow_errors(p, light, depth, k, r.power_w, absorbed_share);
         std::vector<std::pair<double, double>> temperatures;
+        std::vector<Crossing> crossings;
         double mass = 0.0, melted = 0.0;
+        std::vector<double> mass_by_group(groups, 0.0), melted_by_group(groups, 0.0);
         std::vector<double> class_mass(classes, 0.0), class_melted(classes, 0.0);
         for (std::int64_t g = 0; g < grains; ++g) {
             const double t = r.crossing_temperature_k[k][static_cast<std::size_t>(g)];
@@ -266,6 +399,12 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
             temperatures.emplace_back(t, m);
             mass += m;
             melted += m * f;
+            if (with_errors) {
+                const int group = group_of(g);
+                crossings.push_back({t, m, group});
+                mass_by_group[static_cast<std::size_t>(group)] += m;
+                melted_by_group[static_cast<std::size_t>(group)] += m * f;
+            }
             if (grain_class && classes > 0) {
                 const int cl = (*grain_class)[static_cast<std::size_t>(g)];
                 if (cl >= 0 && static_cast<std::size_t>(cl) < classes) {
@@ -277,6 +416,7 @@ LaserReport make_laser_report(const model::Case& c, const AxialOpticalDepth& dep
         p.grains = static_cast<std::int64_t>(temperatures.size());
         p.temperature_k = weighted_percentiles(std::move(temperatures));
         p.melted_mass_fraction = mass > 0.0 ? melted / mass : nan;
+        if (with_errors) crossing_errors(p, std::move(crossings), mass_by_group, melted_by_group);
         for (std::size_t cl = 0; cl < classes; ++cl)
             p.class_melted_mass_fraction.push_back(class_mass[cl] > 0.0 ? class_melted[cl] / class_mass[cl] : nan);
     }

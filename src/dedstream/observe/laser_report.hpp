@@ -7,6 +7,7 @@
 // free flights; a contact lasts nanoseconds, through which a grain keeps its
 // enthalpy).
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct Percentiles {
     double mean = 0, p10 = 0, p50 = 0, p90 = 0;  // NaN without grains
 };
 
+inline constexpr double no_laser_error = std::numeric_limits<double>::quiet_NaN();
+
 struct LaserPlane {
     double z_m = 0;
     double power_w = 0;                  // P(s) = integral of I e^-tau over the plane
@@ -35,10 +38,29 @@ struct LaserPlane {
     Percentiles temperature_k;           // over them, mass-weighted
     double melted_mass_fraction = 0;     // their mass-weighted melt fraction
     std::vector<double> class_melted_mass_fraction;  // per size class, when classes are given
+
+    // The delete-a-group jackknife's standard errors (NaN with fewer than two
+    // groups, or a leave-one-out value not finite): the shadow's measures from
+    // each group's own optical depth at the plane, the grains' from their
+    // crossings (docs/theory/laser.md).
+    double attenuation_se = no_laser_error, power_se_w = no_laser_error;
+    double extinct_se_w = no_laser_error, absorbed_se_w = no_laser_error, scattered_se_w = no_laser_error;
+    Percentiles temperature_se_k{no_laser_error, no_laser_error, no_laser_error, no_laser_error};
+    double melted_mass_fraction_se = no_laser_error;
+    // The measures without each group in turn (what the errors are made of).
+    struct LeaveOneOut {
+        std::vector<double> attenuation, extinct_w, melted_mass_fraction;
+        std::vector<Percentiles> temperature_k;
+    };
+    LeaveOneOut leave_one_out;
 };
+
+// The groups of consecutive grain numbers the laser's jackknife leaves out in turn (as the camera's).
+inline constexpr int laser_jackknife_groups = 10;
 
 struct LaserReport {
     double power_w = 0;
+    int groups = 0;  // the jackknife's (0 or 1: no errors)
     int pixels = 0;
     double pixel_m = 0;
     std::vector<LaserPlane> planes;  // per stand-off
@@ -53,7 +75,8 @@ struct LaserReport {
 // The grid and sampling a case's laser measure uses: pixels along the beam's
 // rays, of a tenth of its narrowest radius in the domain there (5 to 50 um;
 // at most 400 a side), over its extent 2 w; layers of 0.1 mm; samples half a
-// pixel apart at the grains' speed.
+// pixel apart at the grains' speed; the jackknife's groups' optical depth at
+// the stand-offs.
 AxialOpticalDepth::Settings laser_depth_settings(const model::Case& c, double grain_speed_m_s);
 
 // `grain_class`: per grain, its size class (nullptr: none), `classes` their count.

@@ -264,16 +264,28 @@ std::vector<SpotColumn> spot_columns(const std::vector<std::string>& standoffs, 
         out.push_back({fmt::format("camera_width14_mm_se@{}", s), [=](const nlohmann::json& j) {
                            return at_path(j, {"camera", "width14_standard_error_mm", s});
                        }});
-        for (const char* key : {"attenuation", "power_at_plane_w", "melted_mass_fraction"}) {
-            const std::string k(key);
+        // Each laser measure, then its jackknife standard error ("laser_attenuation_se@13").
+        const std::pair<const char*, const char*> laser_measures[] = {{"attenuation", "attenuation_standard_error"},
+                                                                      {"power_at_plane_w",
+                                                                       "power_at_plane_standard_error_w"},
+                                                                      {"melted_mass_fraction",
+                                                                       "melted_mass_fraction_standard_error"}};
+        for (const auto& [key, error_key] : laser_measures) {
+            const std::string k(key), e(error_key);
             out.push_back({fmt::format("laser_{}@{}", k, s), [=](const nlohmann::json& j) {
                                return at_path(j, {"laser", k, s});
+                           }});
+            out.push_back({fmt::format("laser_{}_se@{}", k, s), [=](const nlohmann::json& j) {
+                               return at_path(j, {"laser", e, s});
                            }});
         }
         for (const char* p : {"p50", "p90"}) {
             const std::string q(p);
             out.push_back({fmt::format("laser_temperature_{}_k@{}", q, s), [=](const nlohmann::json& j) {
                                return at_path(j, {"laser", "grain_temperature_k", s, q});
+                           }});
+            out.push_back({fmt::format("laser_temperature_{}_k_se@{}", q, s), [=](const nlohmann::json& j) {
+                               return at_path(j, {"laser", "grain_temperature_standard_error_k", s, q});
                            }});
         }
     }
