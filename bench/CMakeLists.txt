@@ -25,6 +25,10 @@ target_link_libraries(densest_point PRIVATE dedstream_lib)
 add_executable(substrate_compare substrate_compare.cpp)
 target_link_libraries(substrate_compare PRIVATE dedstream_lib)
 
+# The laser's standard errors against the spread over seeds (docs/notes/2026-12-25-laser-errors.md).
+add_executable(laser_errors laser_errors.cpp)
+target_link_libraries(laser_errors PRIVATE dedstream_lib)
+
 # Small runs as whole processes against /bin/true, their observers' cost, and parallel_for's threshold
 # (issue 27); it times build/dedstream, which it builds first.
 add_executable(small_runs small_runs.cpp)
@@ -33,7 +37,7 @@ target_compile_definitions(small_runs PRIVATE DEDSTREAM_CLI="$<TARGET_FILE:dedst
 add_dependencies(small_runs dedstream)
 
 foreach(bench engine_compare kernels_bench work_plane_cost contact_law_compare polydisperse_compare gas_cost
-              densest_point substrate_compare small_runs)
+              densest_point substrate_compare small_runs laser_errors)
   dedstream_defaults(${bench})
   if(DEDSTREAM_BENCH_LTO)
     dedstream_link_time_optimised(${bench})

@@ -103,14 +103,21 @@ std::pair<double, double> crossing_means(const LaserReport& r, const FlightRecor
 // The attenuation is the integral of I e^-tau over the plane, tau the others'
 // depth: the jackknife's (tau - tau_k) N / (N - n_k) sums the same samples
 // in another order (every grain, less the group's), so it agrees to
-// round-off (measured: 3e-16 of the attenuation; asserted 1e-12).
+// round-off (measured: 2.2e-16 of the attenuation; asserted 1e-12).
+//
+// The extinction without the group is what does not reach the plane, the
+// full one moved by the change of P(s): it agrees to the energy balance's
+// residual (measured: 6e-4 of its error; asserted 1e-4 of the beam's power).
 //
 // The grains' measures (melted fraction, temperatures) are the crossings of
 // the others as they heated in the full stream's light, so against the same
-// crossings without the group they agree to round-off too. From scratch the
-// others would heat in their own, less shadowed light: the difference is the
-// group's share of the shadow, a second-order effect, measured here (and the
-// extinction's likewise) as a share of the standard error.
+// crossings without the group they agree to round-off too (measured 9e-15).
+// From scratch the others would heat in their own, less shadowed light; in
+// this dense stream (about 40 % of the beam gone at 13 mm) that moves a
+// leave-one-out by up to 0.57 of the melted fraction's error and 0.48 of the
+// mean temperature's, and the jackknife over those values is smaller (melted
+// 0.0048 against 0.0072 at 13 mm, 0.0044 against 0.0103 at 20 mm): the
+// reason the grains' errors are conservative (see the calibration below).
 TEST(LaserJackknife, LeaveOneGroupOutMatchesTheMeasureWithoutTheGroup) {
     model::Case c = laser_case(2000);
     c.gas.model = model::GasModel::uniform;  // under drag: the laser walks the drag law's pieces
@@ -219,8 +226,21 @@ TEST(LaserJackknife, FewGrainsMakeFewerGroupsAndNoGroupsNoErrors) {
 // against the root mean square of the runs' own jackknife errors. Measured
 // (ratio = rms SE / sd over seeds; the bar: within a factor of 2):
 //
-//   measure          z mm   mean     sd over seeds   rms SE     ratio
-//   (filled in below from the test's output)
+//   measure       z mm   mean     sd over seeds   rms SE    ratio
+//   attenuation   13     0.3937   0.0109          0.0088    0.81
+//   melted        13     0.0762   0.0029          0.0045    1.55
+//   mean T        13     626.7 K  9.0 K           9.5 K     1.06
+//   attenuation   20     0.6812   0.0086          0.0091    1.05
+//   melted        20     0.1105   0.0037          0.0058    1.57
+//   mean T        20     828.8 K  6.8 K           11.8 K    1.75
+//
+// The attenuation's error is calibrated (0.94-1.12 over 48 seeds in two
+// blocks). The grains' are conservative in this dense stream (39 % of the
+// beam gone at 13 mm): they take the light the grains heated in as given,
+// while without a group the others would stand in less shadow, which partly
+// cancels the group's own share; heated anew in their own light the
+// leave-one-outs give 0.95 / 1.04 for the melted fraction (bench/laser_errors
+// --own-light; docs/notes/2026-12-25-laser-errors.md has every variant).
 TEST(LaserJackknife, StandardErrorMatchesTheSpreadOverSeeds) {
     model::Case c = laser_case(3000);
     const int seeds = 16;
