@@ -40,13 +40,15 @@ cat >"$tmp/tiny.toml" <<'TOML'
 TOML
 # Twelve points of ~0.3-1 s, so that a kill after the first stored point lands
 # in the middle of the sweep: four rounds for a 3-rank job (six points, two
-# rounds, let the job finish before the kill on an idle machine).
+# rounds, let the job finish before the kill on an idle machine; so did 30 000
+# grains a point once the fast engine's cells were sized for sparse streams,
+# 0.13 s a point on two threads).
 cat >"$tmp/slow.toml" <<'TOML'
 [grid]
 "powder.radius_um" = [15, 25, 35]
 "process.deposition_rate_g_min" = [20, 30, 40, 50]
 [set]
-"powder.grains" = 30000
+"powder.grains" = 60000
 TOML
 "$bin" sweep "$tmp/tiny.toml" --out "$tmp/threaded" --quiet >/dev/null || fail "threaded sweep"
 "$bin" sweep "$tmp/slow.toml" --out "$tmp/slow_threaded" --quiet >/dev/null || fail "threaded slow sweep"
