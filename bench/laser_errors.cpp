@@ -102,20 +102,9 @@ OwnLight own_light_errors(const model::Case& c, const RunResult& r, const Flight
     for (int group = 0; group < laser_jackknife_groups; ++group) {
         FlightRecorder rest(motion::FlightLaw::of(c), drag);
         std::int64_t left_out = 0;
-        for (std::int64_t g = 0; g < n; ++g) {
-            if (jackknife_group(g, laser_jackknife_groups, n) == group) {
-                ++left_out;
-                continue;
-            }
-            if (!rec.entered(g)) continue;
-            rest.on_grain_inserted(g, rec.entry_time_s(g), {}, {}, rec.radius_m(g));
-            for (std::size_t f = rec.first_flight(g); f < rec.first_flight(g + 1); ++f) {
-                const FlightRecorder::Flight& flight = rec.flights()[f];
-                rest.on_free_flight(g, flight.t0, flight.x0, flight.v0);
-                rest.on_grain_left(g, flight.t1, {}, {});
-            }
-        }
-        rest.finish();
+        for (std::int64_t g = 0; g < n; ++g) left_out += jackknife_group(g, laser_jackknife_groups, n) == group;
+        replay_flights(rec, rest,
+                       [&](std::int64_t g) { return jackknife_group(g, laser_jackknife_groups, n) != group; });
         AxialOpticalDepth depth(laser_depth_settings(c, r.grain_speed_m_s), rest);
         depth.finish(static_cast<double>(n - left_out) / r.insertion_rate_per_s);
         const LaserReport report = make_laser_report(c, depth, drag);

@@ -55,21 +55,6 @@ struct RecordedRun {
     double averaging_time_s(std::int64_t n) const { return static_cast<double>(n) / result.insertion_rate_per_s; }
 };
 
-// The recorder's flights of the grains `keep` accepts, as a recorder of their own.
-template <typename Keep>
-void replay(const FlightRecorder& from, FlightRecorder& to, Keep keep) {
-    for (std::int64_t g = 0; g < from.grains(); ++g) {
-        if (!from.entered(g) || !keep(g)) continue;
-        to.on_grain_inserted(g, from.entry_time_s(g), {}, {}, from.radius_m(g));
-        for (std::size_t f = from.first_flight(g); f < from.first_flight(g + 1); ++f) {
-            const FlightRecorder::Flight& flight = from.flights()[f];
-            to.on_free_flight(g, flight.t0, flight.x0, flight.v0);
-            to.on_grain_left(g, flight.t1, {}, {});
-        }
-    }
-    to.finish();
-}
-
 // The laser report of a recorder's grains over averaging time T.
 LaserReport report_of(const RecordedRun& run, const FlightRecorder& rec, double averaging_time_s) {
     AxialOpticalDepth depth(laser_depth_settings(run.c, run.result.grain_speed_m_s), rec);
@@ -139,7 +124,7 @@ TEST(LaserJackknife, LeaveOneGroupOutMatchesTheMeasureWithoutTheGroup) {
     for (int group = 0; group < full.groups; ++group) {
         const auto others = [&](std::int64_t g) { return jackknife_group(g, full.groups, numbers) != group; };
         FlightRecorder rest(motion::FlightLaw::of(c), run.drag);
-        replay(run.flights, rest, others);
+        replay_flights(run.flights, rest, others);
         std::int64_t left_out = 0;
         for (std::int64_t g = 0; g < numbers; ++g) left_out += others(g) ? 0 : 1;
         ASSERT_GT(left_out, 0);

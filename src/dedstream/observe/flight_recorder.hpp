@@ -84,4 +84,21 @@ private:
     std::vector<std::size_t> begin_;
 };
 
+// A recorder of the flights of the grains `keep(g)` accepts, finished: what a
+// run of those grains alone would have recorded of them (the laser jackknife's
+// brute-force test and bench/laser_errors rebuild the stream without a group).
+template <typename Keep>
+void replay_flights(const FlightRecorder& from, FlightRecorder& to, Keep&& keep) {
+    for (std::int64_t g = 0; g < from.grains(); ++g) {
+        if (!from.entered(g) || !keep(g)) continue;
+        to.on_grain_inserted(g, from.entry_time_s(g), {}, {}, from.radius_m(g));
+        for (std::size_t f = from.first_flight(g); f < from.first_flight(g + 1); ++f) {
+            const FlightRecorder::Flight& flight = from.flights()[f];
+            to.on_free_flight(g, flight.t0, flight.x0, flight.v0);
+            to.on_grain_left(g, flight.t1, {}, {});
+        }
+    }
+    to.finish();
+}
+
 }  // namespace dedstream::observe
