@@ -73,7 +73,7 @@ void print_row(const char* label, const std::vector<Timed>& runs, std::int64_t g
     const engines::EngineWork& w = s.work;
     const double g = static_cast<double>(grains);
     auto per = [&](std::int64_t n) { return static_cast<double>(n) / g; };
-    std::printf("%-22s %8.3f %8.3f %8.1f %8.1f %8.1f %8.1f %8.1f %8.4f %8.4f\n", label, median(wall), median(cpu),
+    std::printf("%-22s %8.4f %8.4f %8.1f %8.1f %8.1f %8.1f %8.1f %8.4f %8.4f\n", label, median(wall), median(cpu),
                 per(s.events), per(w.events[2]), per(w.crossings_lateral + w.crossings_axial), per(w.pair_predictions),
                 per(s.grain_steps), runs.front().result.standoffs[0].fraction,
                 runs.front().result.standoffs[1].fraction);

@@ -146,10 +146,13 @@ TEST(DriftingGrid, ForEachInNewSlabVisitsExactlyTheCellsThatBecameNeighbours) {
     EXPECT_GT(seen, 1000u);
 }
 
-// After thousands of random one-cell moves, removals and re-insertions the grid holds what a plain model holds.
-TEST(DriftingGrid, StepCellAndRemoveKeepMembershipExact) {
+// After thousands of random one-cell moves, removals and re-insertions the grid holds what a plain model holds,
+// with lines and without (a cell's first three ids then live in its entry: cells here fill and empty across three).
+class DriftingGridMembership : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DriftingGridMembership, StepCellAndRemoveKeepMembershipExact) {
     constexpr std::int64_t N = 500;
-    DriftingGrid grid(edge, drift, tiny_hint, N);
+    DriftingGrid grid(edge, drift, tiny_hint, N, /*keep_lines=*/GetParam());
     std::vector<std::optional<Cell>> model(N);
     RandomGenerator rng(26, RandomStream::grain_placement);
     // A 4 x 4 x 4 block: ~8 grains per cell, so lists are long and removals hit heads, middles and tails.
@@ -205,6 +208,62 @@ TEST(DriftingGrid, StepCellAndRemoveKeepMembershipExact) {
         }
         check(round);
     }
+}
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutLines, DriftingGridMembership, ::testing::Bool());
+
+// A cell's pairs hold each grain's line and radius beside its id, however the
+// grain got there: inserted, moved cell by cell, or moved within its cell when
+// another grain left (the last of a cell takes the leaver's place).
+TEST(DriftingGrid, PairsCarryEachGrainsLineAndRadiusThroughMovesAndRemovals) {
+    constexpr std::int64_t N = 300;
+    DriftingGrid grid(edge, drift, tiny_hint, N);
+    RandomGenerator rng(27, RandomStream::grain_placement);
+    auto line_of = [](std::int64_t g) {
+        const double s = static_cast<double>(g);
+        return motion::FreeFlight{{s, -s, 2 * s}, {s + 0.5, s + 0.25, -s}};
+    };
+    auto radius_of = [](std::int64_t g) { return 1e-6 * static_cast<double>(g + 1); };
+    std::vector<bool> present(N, true);
+    for (std::int64_t g = 0; g < N; ++g)
+        grid.insert(g,
+                    Cell{static_cast<std::int64_t>(rng.below(3)), static_cast<std::int64_t>(rng.below(3)),
+                         static_cast<std::int64_t>(rng.below(3))},
+                    line_of(g), radius_of(g));
+    for (int op = 0; op < 5000; ++op) {
+        const auto g = static_cast<std::int64_t>(rng.below(N));
+        if (!present[g]) {
+            grid.insert(g, Cell{1, 1, 1}, line_of(g), radius_of(g));
+            present[g] = true;
+        } else if (rng.below(4) == 0) {
+            grid.remove(g);
+            grid.remove(g);  // a second time, as for a grain never filed (contacts off): nothing
+            present[g] = false;
+        } else {
+            grid.step_cell(g, static_cast<int>(rng.below(3)), rng.below(2) == 0 ? -1 : 1);
+        }
+    }
+    std::vector<int> seen(N, 0);
+    for (std::int64_t g = 0; g < N; ++g) {
+        if (!present[g]) continue;
+        grid.for_each_in(grid.cell(g),
+                         [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                             for (std::size_t k = 0; k < grains; ++k) {
+                                 const DriftingGrid::Pair& p = lines[k / 2];
+                                 const int lane = static_cast<int>(k % 2);
+                                 const std::int64_t id = ids[k];
+                                 ASSERT_GE(id, 0);
+                                 EXPECT_EQ(grid.cell(id), grid.cell(g));
+                                 EXPECT_EQ(p.flight(lane).P, line_of(id).P) << id;
+                                 EXPECT_EQ(p.flight(lane).U, line_of(id).U) << id;
+                                 EXPECT_EQ(p.radius[lane], radius_of(id)) << id;
+                                 if (id == g) ++seen[g];
+                             }
+                             if (grains % 2 != 0)
+                                 EXPECT_EQ(lines[grains / 2].radius[1], 0.0);  // the unused lane is empty
+                         });
+    }
+    for (std::int64_t g = 0; g < N; ++g) EXPECT_EQ(seen[g], present[g] ? 1 : 0) << g;
 }
 
 // The cells are at rest in a frame moving at `drift` through the lab: a point

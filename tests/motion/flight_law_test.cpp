@@ -131,6 +131,84 @@ TEST(FlightLaw, TouchAfterIsTheFirstContactOfTwoFreePaths) {
     EXPECT_GT(missing, 50);
 }
 
+// The cells' reject, two pairs at a time: a lane it rejects is a pair
+// touch_after finds no touch for (it never hides a touch), and it rejects
+// exactly the pairs apart now that recede or pass by (classified here in long
+// double; pairs within 1e-9 of either boundary are not judged).
+TEST(FlightLaw, TouchCandidatesRejectThePairsThatRecedeOrPassByAndNoOther) {
+    RandomGenerator rng(31, RandomStream::grain_placement);
+    int rejected = 0, kept = 0, touches_kept = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const double t_now = rng.uniform(0.0, 2e-3);
+        const double ri = rng.uniform(10e-6, 40e-6);
+        const FreeFlight fi = law.start(t_now, random_vec(rng, 3e-4), random_vec(rng, 3.0));
+        FlightPair pair;
+        FreeFlight fj[2];
+        double rj[2];
+        for (int lane = 0; lane < 2; ++lane) {
+            const Vec3 x = law.position(fi, t_now) + random_vec(rng, 3e-4);
+            // A third aimed at grain i (to touch or graze), the rest random.
+            const Vec3 v = n % 3 == 0 ? law.velocity(fi, t_now) + normalized(law.position(fi, t_now) - x) * 2.0 +
+                                            random_vec(rng, 0.2)
+                                      : random_vec(rng, 3.0);
+            fj[lane] = law.start(t_now, x, v);
+            rj[lane] = rng.uniform(10e-6, 40e-6);
+            pair.set(lane, fj[lane], rj[lane]);
+        }
+        const unsigned candidates = FlightLaw::touch_candidates(fi, ri, pair, t_now);
+        for (int lane = 0; lane < 2; ++lane) {
+            const bool candidate = (candidates >> lane) & 1u;
+            const double s = law.touch_after(fi, fj[lane], t_now, ri + rj[lane]);
+            if (!candidate) EXPECT_LT(s, 0.0) << n << " lane " << lane;  // never hides a touch
+            using LD = long double;
+            LD d[3], w[3];
+            const Vec3 D = (fj[lane].P - fi.P) + (fj[lane].U - fi.U) * t_now, W = fj[lane].U - fi.U;
+            d[0] = D.x, d[1] = D.y, d[2] = D.z, w[0] = W.x, w[1] = W.y, w[2] = W.z;
+            const LD R = static_cast<LD>(ri) + static_cast<LD>(rj[lane]);
+            const LD dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], dw = d[0] * w[0] + d[1] * w[1] + d[2] * w[2],
+                     ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+            const LD c = dd - R * R, miss2 = dd - dw * dw / ww;  // the closest approach's squared distance
+            const bool borderline = std::fabs(c) < 1e-9L * R * R || std::fabs(dw) < 1e-9L * std::sqrt(dd * ww) ||
+                                    std::fabs(miss2 - R * R) < 1e-9L * R * R;
+            if (borderline) continue;
+            const bool should_reject = c > 0 && (dw > 0 || miss2 > R * R);
+            EXPECT_EQ(candidate, !should_reject) << n << " lane " << lane;
+            (candidate ? kept : rejected) += 1;
+            if (candidate && s >= 0.0) ++touches_kept;
+        }
+    }
+    EXPECT_GT(rejected, 10000);
+    EXPECT_GT(kept, 1000);
+    EXPECT_GT(touches_kept, 500);
+}
+
+// Which lanes overlap a sphere: exactly the scalar test's verdict on each lane's own flight.
+TEST(FlightLaw, OverlappingLanesAreTheScalarTestsVerdicts) {
+    RandomGenerator rng(32, RandomStream::grain_placement);
+    int inside = 0, outside = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const double t = rng.uniform(0.0, 2e-3), r = rng.uniform(10e-6, 40e-6);
+        const Vec3 X = random_vec(rng, 1e-4);
+        FlightPair pair;
+        FreeFlight f[2];
+        double rl[2];
+        for (int lane = 0; lane < 2; ++lane) {
+            f[lane] = law.start(t, X + random_vec(rng, 8e-5), random_vec(rng, 3.0));
+            rl[lane] = rng.uniform(10e-6, 40e-6);
+            pair.set(lane, f[lane], rl[lane]);
+        }
+        const unsigned lanes = FlightLaw::overlapping(pair, X, r, t);
+        for (int lane = 0; lane < 2; ++lane) {
+            const double reach = r + rl[lane];
+            const bool scalar = norm2(law.falling_frame_position(f[lane], t) - X) < reach * reach;
+            EXPECT_EQ(((lanes >> lane) & 1u) != 0, scalar) << n << " lane " << lane;
+            (scalar ? inside : outside) += 1;
+        }
+    }
+    EXPECT_GT(inside, 2000);
+    EXPECT_GT(outside, 2000);
+}
+
 TEST(FlightLaw, TimeToExitIsFromNowAlongThePath) {
     const DomainBox box{10e-3, -1e-3, 20e-3};
     const FreeFlight f = law.start(1e-3, {0, 0, 5e-3}, {0, 0, 10.0});

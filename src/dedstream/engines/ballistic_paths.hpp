@@ -32,6 +32,9 @@ public:
     static constexpr bool under_drag = false;
     // A queued touch is the touch (no bound to check again).
     static constexpr bool exact_touches = true;
+    // Paths are lines in the paths' frame: the cells keep each grain's line
+    // beside it (frame_line), and the touch predictions reject on those copies.
+    static constexpr bool lines_in_frame = true;
 
     BallisticPaths(const motion::FlightLaw& law, std::size_t grains, const motion::DomainBox& box)
         : law_(law), box_(box), flight_(grains) {}
@@ -79,6 +82,12 @@ public:
         if (k >= std::min(exit_step[i], exit_step[j])) return std::nullopt;
         return k;
     }
+    // touch_step's reject against both grains of a pair of the cells' lines
+    // (copies of their flights): bit l set when lane l may touch grain i.
+    unsigned touch_candidates(std::size_t i, double radius_i, const motion::FlightPair& p, double t_now) const {
+        return motion::FlightLaw::touch_candidates(flight_[i], radius_i, p, t_now);
+    }
+    const motion::FreeFlight& frame_line(std::size_t i) const { return flight_[i]; }
 
     // The leapfrog's half-step velocity on joining the stepper at t, and
     // the velocity at t of a grain leaving it with half-step velocity vh.

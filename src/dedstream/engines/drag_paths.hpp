@@ -29,6 +29,8 @@ public:
     static constexpr bool under_drag = true;
     // A queued touch may be a bound still to check (see touch_step).
     static constexpr bool exact_touches = false;
+    // Paths are pieces, not lines: the cells hold ids only.
+    static constexpr bool lines_in_frame = false;
 
     DragPaths(std::shared_ptr<const motion::DragFlightLaw> law, std::size_t grains, const motion::DomainBox& box)
         : law_(std::move(law)), box_(box), path_(grains) {}

@@ -2,16 +2,22 @@
 // Cells holding the fast engine's free grains. Membership is kept exact by
 // cell-crossing events (a free grain's cell changes only at a crossing), so
 // any two free grains closer than a cell edge are always in neighbouring
-// cells. Buckets are hashed (the frame is unbounded) and each holds an
-// intrusive doubly linked list of grain ids, so moving a grain is O(1).
+// cells. Cells are hashed (the frame is unbounded); each holds its grains'
+// ids side by side and, for paths that are lines in their frame (no gas),
+// each grain's line and radius beside them, so that a touch prediction's
+// reject (most of the engine's time) streams through a cell instead of
+// chasing a list of ids through three arrays. Moving a grain is O(1): it
+// swaps places with its cell's last.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "dedstream/core/vec3.hpp"
+#include "dedstream/motion/free_flight.hpp"
 
 namespace dedstream::engines {
 
@@ -29,10 +35,19 @@ public:
     // age, so it crosses few walls however late it entered (the flight law
     // finds the crossings: motion::FlightLaw::leave_cell). Any drift is
     // correct; only the cost changes.
-    DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains);
+    //
+    // With keep_lines, a cell holds beside its grains' ids their lines in the
+    // paths' frame and their radii, two by two (motion::FlightPair): the touch
+    // predictions' data, for paths that are lines there. Other paths look
+    // their grains up by id.
+    DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains,
+                 bool keep_lines = true);
 
-    // Memory per grain the grid may hold (next_, prev_, key_, cell_of_grain_).
-    static constexpr std::size_t bytes_per_grain = 2 * sizeof(std::int64_t) + sizeof(std::uint64_t) + sizeof(Cell);
+    using Pair = motion::FlightPair;
+
+    // Memory per grain the grid may hold (its id, half a pair, its place, its cell).
+    static constexpr std::size_t bytes_per_grain =
+        sizeof(std::int64_t) + sizeof(Pair) / 2 + 2 * sizeof(std::int32_t) + sizeof(Cell);
 
     const Vec3& edge() const { return edge_; }
     const Vec3& drift() const { return drift_; }
@@ -50,11 +65,14 @@ public:
     }
     const Cell& cell(std::int64_t grain) const { return cell_of_grain_[static_cast<std::size_t>(grain)]; }
 
-    void insert(std::int64_t grain, const Cell& c);
-    void remove(std::int64_t grain);
+    void insert(std::int64_t grain, const Cell& c, const motion::FreeFlight& line = {}, double radius = 0.0);
+    void remove(std::int64_t grain);  // a grain in no cell: nothing to do
     // Moves a grain one cell along `axis` (direction +1 or -1).
     void step_cell(std::int64_t grain, int axis, int direction);
 
+    // The visits below call visit(ids, lines, grains) once for each cell when visit takes a (const
+    // std::int64_t*, const Pair*, std::size_t) (the cell's grains ids[0, grains), grain k's line in lane
+    // k % 2 of lines[k / 2]; only with keep_lines), else visit(grain id) for each grain.
     template <typename Visit>
     void for_each_in(const Cell& c, Visit&& visit) const {
         for_each_with_key(pack(c), visit);
@@ -122,29 +140,67 @@ private:
     }
     template <typename Visit>
     void for_each_with_key(std::uint64_t key, Visit&& visit) const {
-        for (std::int64_t g = head_[bucket(key)]; g >= 0; g = chain_[static_cast<std::size_t>(g)].next)
-            if (chain_[static_cast<std::size_t>(g)].key == key) visit(g);
+        const std::int32_t e = find(key);
+        if (e < 0) return;
+        const Entry& entry = entries_[static_cast<std::size_t>(e)];
+        if constexpr (std::is_invocable_v<Visit&, const std::int64_t*, const Pair*, std::size_t>) {
+            visit(entry.ids(in_entry_), entry.lines.data(), entry.count);
+        } else {
+            const std::int64_t* ids = entry.ids(in_entry_);
+            for (std::size_t k = 0; k < entry.count; ++k) visit(ids[k]);
+        }
     }
     std::size_t bucket(std::uint64_t key) const {
         return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift_);
     }
-    void link(std::int64_t grain);
-    void unlink(std::int64_t grain);
+    // The entry of the cell of this key (-1: empty).
+    std::int32_t find(std::uint64_t key) const {
+        for (std::int32_t e = head_[bucket(key)]; e >= 0; e = entries_[static_cast<std::size_t>(e)].next)
+            if (entries_[static_cast<std::size_t>(e)].key == key) return e;
+        return -1;
+    }
+    struct Member {
+        motion::FreeFlight line;
+        double radius;
+    };
+    void link(std::int64_t grain, const Member& member);
+    Member unlink(std::int64_t grain);
 
     Vec3 edge_;
     Vec3 inv_edge_;
     Vec3 drift_;
     int shift_;
-    std::vector<std::int64_t> head_;
-    // A grain's cell key and the next grain of its bucket side by side: a
-    // bucket's walk (for_each_in, most of a neighbour search's time) reads
-    // one cache line a grain, not two.
-    struct Chain {
+    bool keep_lines_;
+    std::uint32_t in_entry_;  // ids kept in a cell's entry at most (0 with lines)
+    // An occupied cell: its key, the next cell of its bucket, its grains' ids
+    // (and lines). Without lines, up to three ids are kept in the entry
+    // itself, more in `spilled`: a cell under drag holds one to three grains,
+    // whose ids then share the entry's cache line (reading them from a
+    // vector of their own had made runs under drag 3-7 % slower). With
+    // lines, a cell holds tens of grains and every id is in `spilled`. An
+    // emptied cell's entry goes to a free list with its storage, so a stream
+    // that moves on through the cells reuses entries rather than allocating.
+    struct Entry {
+        static constexpr std::uint32_t near_capacity = 3;
         std::uint64_t key = 0;
-        std::int64_t next = -1;
+        std::int32_t next = -1;
+        std::uint32_t count = 0;
+        std::int64_t near[near_capacity] = {};
+        std::vector<std::int64_t> spilled;  // every id, while count > the grid's in_entry_
+        std::vector<Pair> lines;            // with keep_lines: grain k's in lane k % 2 of lines[k / 2]
+
+        const std::int64_t* ids(std::uint32_t in_entry) const { return count <= in_entry ? near : spilled.data(); }
+        std::int64_t* ids(std::uint32_t in_entry) { return count <= in_entry ? near : spilled.data(); }
+        void push(std::int64_t g, std::uint32_t in_entry);
+        void pop(std::uint32_t in_entry);
     };
-    std::vector<Chain> chain_;
-    std::vector<std::int64_t> prev_;
+    std::vector<std::int32_t> head_;  // by bucket: its first cell's entry
+    std::vector<Entry> entries_;
+    std::int32_t free_entry_ = -1;  // chained through Entry::next
+    struct Place {
+        std::int32_t entry = -1, index = -1;
+    };
+    std::vector<Place> place_;  // by grain: its cell's entry and its index there
     std::vector<Cell> cell_of_grain_;
 };
 

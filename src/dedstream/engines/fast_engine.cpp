@@ -1,6 +1,7 @@
 #include "dedstream/engines/fast_engine.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -84,7 +85,7 @@ public:
                     (2.0 * model::SizeDistribution::of(c.powder).max_radius_m()),
                 tuning.drift_m_s.value_or(stream_drift(c, stream)),
                 2 * std::min<std::size_t>(expected_in_flight(c, stream), static_cast<std::size_t>(supply.total())),
-                static_cast<std::size_t>(supply.total())),
+                static_cast<std::size_t>(supply.total()), Paths::lines_in_frame),
           queue_(64.0 * config_.timestep_s),
           total_(supply.total()),
           state_(static_cast<std::size_t>(total_), GrainState::pending),
@@ -138,10 +139,22 @@ private:
     void check_on_wall(std::int64_t g, double t_now, const Vec3& lo, const motion::CellExit& exit) const;
     void make_free(std::int64_t g, double t_anchor, const Vec3& x, const Vec3& v, std::int64_t first_step);
     void predict_crossing(std::int64_t g, double t_now);
+    // Predicts grain i's touches with a cell's grains (ids[0, grains), their lines two by two in lines[]),
+    // but for grain `skip`.
+    [[gnu::always_inline]] inline void predict_touches(std::int64_t i, const std::int64_t* ids,
+                                                       const DriftingGrid::Pair* lines, std::size_t grains,
+                                                       std::int64_t skip, double t_now, std::int64_t first_step);
     // Inlined into the loops over a cell's grains, which call it for hundreds of pairs a grain (most
     // rejected in a few multiplications: a call costs as much as the reject).
     [[gnu::always_inline]] inline void predict_touch(std::int64_t i, std::int64_t j, double t_now,
                                                      std::int64_t first_step);
+    // The prediction itself, uncounted; predict_candidate is the same out of line, for the pairs the
+    // reject loops keep (few: kept out of the loops' code).
+    [[gnu::noinline]] void predict_candidate(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
+        predict_pair(i, j, t_now, first_step);
+    }
+    [[gnu::always_inline]] inline void predict_pair(std::int64_t i, std::int64_t j, double t_now,
+                                                    std::int64_t first_step);
     void push_touch(std::int64_t i, std::int64_t j, std::int64_t k);
     void join_stepper(std::int64_t g, std::int64_t k);
     void ensure_step_scheduled(std::int64_t k);
@@ -229,13 +242,25 @@ template <typename Found>
 bool FastRun<Paths>::overlaps_free_grain(const Vec3& x, double r, double t, Found&& found) const {
     const Vec3 X = paths_.frame(x, t);
     bool hit = false;
-    grid_.for_each_within(x, t, r + max_radius_, [&](std::int64_t j) {
-        if (hit) return;
-        const auto js = static_cast<std::size_t>(j);
-        const double reach = r + radius_[js];
-        const Vec3 Xj = paths_.frame_position(js, t);
-        if (norm2(Xj - X) < reach * reach) hit = found(j);
-    });
+    if constexpr (Paths::lines_in_frame) {  // on the cells' lines, two grains at a time
+        grid_.for_each_within(x, t, r + max_radius_,
+                              [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                                  for (std::size_t k = 0; k < grains && !hit; k += 2) {
+                                      const unsigned lanes = motion::FlightLaw::overlapping(lines[k / 2], X, r, t) &
+                                                             (k + 1 < grains ? 3u : 1u);
+                                      if (lanes & 1u) hit = found(ids[k]);
+                                      if ((lanes & 2u) && !hit) hit = found(ids[k + 1]);
+                                  }
+                              });
+    } else {
+        grid_.for_each_within(x, t, r + max_radius_, [&](std::int64_t j) {
+            if (hit) return;
+            const auto js = static_cast<std::size_t>(j);
+            const double reach = r + radius_[js];
+            const Vec3 Xj = paths_.frame_position(js, t);
+            if (norm2(Xj - X) < reach * reach) hit = found(j);
+        });
+    }
     return hit;
 }
 
@@ -292,11 +317,15 @@ void FastRun<Paths>::make_free(std::int64_t g, double t_anchor, const Vec3& x, c
     predict_wall_touch(g, t_now, first_step);
     if (!case_.contact.enabled) return;  // no touches to find: no cells needed
 
-    grid_.insert(g, grid_.cell_of(x_now, t_now));
+    if constexpr (Paths::lines_in_frame)
+        grid_.insert(g, grid_.cell_of(x_now, t_now), paths_.frame_line(i), radius_[i]);
+    else
+        grid_.insert(g, grid_.cell_of(x_now, t_now));
     predict_crossing(g, t_now);
-    grid_.for_each_near(grid_.cell(g), [&](std::int64_t j) {
-        if (j != g) predict_touch(g, j, t_now, first_step);
-    });
+    grid_.for_each_near(grid_.cell(g),
+                        [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                            predict_touches(g, ids, lines, grains, g, t_now, first_step);
+                        });
 }
 
 // Exit: the first grid step at which the path is outside the box. With gas
@@ -387,9 +416,10 @@ void FastRun<Paths>::on_renew(const Event& e) {
     predict_wall_touch(e.a, e.time, first);
     if (!case_.contact.enabled || exit_step_[i] == first) return;
     predict_crossing(e.a, e.time);
-    grid_.for_each_near(grid_.cell(e.a), [&](std::int64_t j) {
-        if (j != e.a) predict_touch(e.a, j, e.time, first);
-    });
+    grid_.for_each_near(grid_.cell(e.a),
+                        [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                            predict_touches(e.a, ids, lines, grains, e.a, e.time, first);
+                        });
 }
 
 template <typename Paths>
@@ -427,17 +457,54 @@ void FastRun<Paths>::on_cross(const Event& e) {
     grid_.step_cell(e.a, axis, direction);
     const std::int64_t first = first_step_at_or_after(e.time, dt_);
     grid_.for_each_in_new_slab(grid_.cell(e.a), axis, direction,
-                               [&](std::int64_t j) { predict_touch(e.a, j, e.time, first); });
+                               [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                                   predict_touches(e.a, ids, lines, grains, -1, e.time, first);
+                               });
     predict_crossing(e.a, e.time);
 }
 
 // Predicts when two free grains first overlap on the step grid (or, under
 // drag, when to look at them again). Most candidates recede or miss; those
-// are rejected with a few multiplications.
+// are rejected with a few multiplications, two pairs at a time on the lines
+// the cells hold when the paths are lines (the rest as one pair each).
+template <typename Paths>
+void FastRun<Paths>::predict_touches(std::int64_t i, const std::int64_t* ids, const DriftingGrid::Pair* lines,
+                                     std::size_t grains, std::int64_t skip, double t_now, std::int64_t first_step) {
+    if (!case_.contact.enabled) return;  // grains pass through each other: nothing to predict
+    if constexpr (Paths::lines_in_frame) {
+        const auto ui = static_cast<std::size_t>(i);
+        const motion::FreeFlight fi = paths_.frame_line(ui);
+        const double ri = radius_[ui];
+        auto predicted = static_cast<std::int64_t>(grains);
+        for (std::size_t k = 0; k < grains; k += 2) {
+            const unsigned candidates =
+                motion::FlightLaw::touch_candidates(fi, ri, lines[k / 2], t_now) & (k + 1 < grains ? 3u : 1u);
+            if (candidates == 0) [[likely]]
+                continue;
+            for (unsigned m = candidates; m != 0; m &= m - 1) {
+                const std::int64_t j = ids[k + static_cast<std::size_t>(std::countr_zero(m))];
+                if (j == skip)  // itself (never rejected: it overlaps itself)
+                    --predicted;
+                else
+                    predict_candidate(i, j, t_now, first_step);
+            }
+        }
+        stats_.work.pair_predictions += predicted;
+    } else {
+        for (std::size_t k = 0; k < grains; ++k)
+            if (ids[k] != skip) predict_touch(i, ids[k], t_now, first_step);
+    }
+}
+
 template <typename Paths>
 void FastRun<Paths>::predict_touch(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
     if (!case_.contact.enabled) return;  // grains pass through each other: nothing to predict
     ++stats_.work.pair_predictions;
+    predict_pair(i, j, t_now, first_step);
+}
+
+template <typename Paths>
+void FastRun<Paths>::predict_pair(std::int64_t i, std::int64_t j, double t_now, std::int64_t first_step) {
     const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
     const double reach = radius_[ui] + radius_[uj];
     const std::optional<std::int64_t> k =

@@ -115,11 +115,41 @@ public:
         const Vec3 d = (fj.P - fi.P) + w * t_now;
         const double b = dot(d, w);
         const double c = norm2(d) - contact_distance * contact_distance;
-        if (c > 0.0) {                              // apart now:
-            if (b >= 0.0) return -1.0;              // receding
-            if (b * b < norm2(w) * c) return -1.0;  // passing by
-        }
+        // Apart now, and receding or passing by. Without branches: which way a neighbour goes is a coin
+        // toss, and a mispredicted branch costs more than the reject.
+        const bool apart = c > 0.0, receding = b >= 0.0, passing_by = b * b < norm2(w) * c;
+        if (apart & (receding | passing_by)) return -1.0;
         return earliest_touch(d, w, contact_distance, acceleration_bound());
+    }
+    // touch_after's reject for grain i (radius ri) against both lanes of a
+    // pair at once: bit l is set when lane l is not rejected at once (its
+    // touch_after may find a touch). The same operations in the same order as
+    // touch_after's, so the two never disagree.
+    [[gnu::always_inline]] static unsigned touch_candidates(const FreeFlight& fi, double ri, const FlightPair& j,
+                                                            double t_now) {
+        using L = FlightPair::Lanes;
+        const L Ux = FlightPair::load(j.Ux), Uy = FlightPair::load(j.Uy), Uz = FlightPair::load(j.Uz);
+        const L wx = Ux - fi.U.x, wy = Uy - fi.U.y, wz = Uz - fi.U.z;
+        const L dx = (FlightPair::load(j.Px) - fi.P.x) + wx * t_now,
+                dy = (FlightPair::load(j.Py) - fi.P.y) + wy * t_now,
+                dz = (FlightPair::load(j.Pz) - fi.P.z) + wz * t_now;
+        const L b = dx * wx + dy * wy + dz * wz;
+        const L reach = ri + FlightPair::load(j.radius);
+        const L c = (dx * dx + dy * dy + dz * dz) - reach * reach;
+        const auto rejected = (c > 0.0) & ((b >= 0.0) | (b * b < (wx * wx + wy * wy + wz * wz) * c));
+        return (rejected[0] ? 0u : 1u) | (rejected[1] ? 0u : 2u);
+    }
+    // Which lanes of a pair overlap a sphere of radius r at falling-frame
+    // position X at time t (bit l: lane l), as |P + U t - X| < r + r_l,
+    // the scalar test's operations lane by lane.
+    [[gnu::always_inline]] static unsigned overlapping(const FlightPair& j, const Vec3& X, double r, double t) {
+        using L = FlightPair::Lanes;
+        const L dx = (FlightPair::load(j.Px) + FlightPair::load(j.Ux) * t) - X.x,
+                dy = (FlightPair::load(j.Py) + FlightPair::load(j.Uy) * t) - X.y,
+                dz = (FlightPair::load(j.Pz) + FlightPair::load(j.Uz) * t) - X.z;
+        const L reach = r + FlightPair::load(j.radius);
+        const auto inside = (dx * dx + dy * dy + dz * dz) < reach * reach;
+        return (inside[0] ? 1u : 0u) | (inside[1] ? 2u : 0u);
     }
 
 private:

@@ -30,6 +30,29 @@ struct FreeFlight {
     Vec3 velocity(double t, const Vec3& g) const { return U + g * t; }
 };
 
+// Two free flights side by side, lane by lane, with their grains' radii: how
+// the fast engine's cells hold their grains' lines, so that a touch
+// prediction's reject runs on two pairs at once (GCC and Clang's vector
+// extension; SSE2 on x86-64: IEEE operations lane by lane, the roundings of
+// the scalar code). Plain arrays, loaded as vectors: a lane picked at run
+// time is then one load or store, not a vector through the stack.
+struct FlightPair {
+    using Lanes = double __attribute__((vector_size(16)));
+    alignas(16) double Px[2] = {}, Py[2] = {}, Pz[2] = {}, Ux[2] = {}, Uy[2] = {}, Uz[2] = {}, radius[2] = {};
+
+    static Lanes load(const double (&lanes)[2]) {
+        Lanes v;
+        __builtin_memcpy(&v, lanes, sizeof v);
+        return v;
+    }
+    FreeFlight flight(int lane) const { return {{Px[lane], Py[lane], Pz[lane]}, {Ux[lane], Uy[lane], Uz[lane]}}; }
+    void set(int lane, const FreeFlight& f, double r) {
+        Px[lane] = f.P.x, Py[lane] = f.P.y, Pz[lane] = f.P.z;
+        Ux[lane] = f.U.x, Uy[lane] = f.U.y, Uz[lane] = f.U.z;
+        radius[lane] = r;
+    }
+};
+
 // How long after the state (x, v) the parabola first leaves the box; infinity
 // if it never does.
 double time_to_exit(const Vec3& x, const Vec3& v, const Vec3& g, const DomainBox& box);
