@@ -259,8 +259,9 @@ TEST(DriftingGrid, PairsCarryEachGrainsLineAndRadiusThroughMovesAndRemovals) {
                                  EXPECT_EQ(p.radius[lane], radius_of(id)) << id;
                                  if (id == g) ++seen[g];
                              }
-                             if (grains % 2 != 0)
-                                 EXPECT_EQ(lines[grains / 2].radius[1], 0.0);  // the unused lane is empty
+                             if (grains % 2 != 0) {  // the unused lane is empty
+                                 EXPECT_EQ(lines[grains / 2].radius[1], 0.0);
+                             }
                          });
     }
     for (std::int64_t g = 0; g < N; ++g) EXPECT_EQ(seen[g], present[g] ? 1 : 0) << g;

@@ -159,7 +159,9 @@ TEST(FlightLaw, TouchCandidatesRejectThePairsThatRecedeOrPassByAndNoOther) {
         for (int lane = 0; lane < 2; ++lane) {
             const bool candidate = (candidates >> lane) & 1u;
             const double s = law.touch_after(fi, fj[lane], t_now, ri + rj[lane]);
-            if (!candidate) EXPECT_LT(s, 0.0) << n << " lane " << lane;  // never hides a touch
+            if (!candidate) {  // never hides a touch
+                EXPECT_LT(s, 0.0) << n << " lane " << lane;
+            }
             using LD = long double;
             LD d[3], w[3];
             const Vec3 D = (fj[lane].P - fi.P) + (fj[lane].U - fi.U) * t_now, W = fj[lane].U - fi.U;
