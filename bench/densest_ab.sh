@@ -6,7 +6,12 @@
 # (user + sys): on a machine with more runnable processes than cores the
 # wall time is mostly waiting, the CPU time is the run's.
 #
-#   bash bench/densest_ab.sh OLD_BINARY NEW_BINARY [RUNS (default 11)] [GRAINS (default 10000)]
+#   bash bench/densest_ab.sh OLD_BINARY NEW_BINARY [RUNS (default 11)] [GRAINS (default 10000)] [KEY=VALUE ...]
+#
+# KEY=VALUE pairs are further --set options after the point's own (a later
+# --set of a key wins: process.carrier_gas_l_min=4 gas.model='"jets"' times
+# the default case under the jets). The last line is the median of the
+# new/old ratios of wall_seconds taken run by run.
 #
 # docs/notes/2026-12-24-densest-point.md. Decide on callgrind instruction
 # counts; these medians are indications.
@@ -20,6 +25,8 @@ runs = int(sys.argv[3]) if len(sys.argv) > 3 else 11
 grains = int(sys.argv[4]) if len(sys.argv) > 4 else 10000
 args = ["run", "--set", "process.carrier_gas_l_min=2", "--set", "powder.radius_um=15",
         "--set", "process.deposition_rate_g_min=50", "--set", f"powder.grains={grains}", "--threads", "1", "--json"]
+for kv in sys.argv[5:]:
+    args += ["--set", kv]
 env = dict(os.environ, OMP_NUM_THREADS="1")
 wall = {old: [], new: []}
 cpu = {old: [], new: []}
@@ -35,4 +42,7 @@ for name, binary in (("old", old), ("new", new)):
     for what, v in (("wall_seconds", wall[binary]), ("process CPU s", cpu[binary])):
         q1, med, q3 = np.percentile(v, [25, 50, 75])
         print(f"{name} {what:14s} median {med:.3f} (quartiles {q1:.3f} - {q3:.3f})")
+ratios = np.array(wall[new]) / np.array(wall[old])
+q1, med, q3 = np.percentile(ratios, [25, 50, 75])
+print(f"new/old wall_seconds, run by run: median {med:.3f} (quartiles {q1:.3f} - {q3:.3f})")
 EOF
