@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "dedstream/core/helper_thread.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/inflow/nozzle_geometry.hpp"
 #include "dedstream/inflow/resolved_stream.hpp"
@@ -16,6 +17,7 @@
 #include "dedstream/observe/laser_report.hpp"
 #include "dedstream/observe/measurements.hpp"
 #include "dedstream/observe/size_classes.hpp"
+#include "dedstream/observe/stream_report.hpp"
 #include "dedstream/observe/substrate_report.hpp"
 #include "dedstream/observe/trajectories.hpp"
 #include "dedstream/slabs.hpp"
@@ -255,8 +257,13 @@ RunResult run_resolved(const model::Case& c, const inflow::ResolvedStream& strea
     std::unique_ptr<engines::Engine> own_engine = options.engine ? nullptr : engines::make_engine(c.run.engine);
     engines::Engine* engine = options.engine ? options.engine : own_engine.get();
     const auto start = std::chrono::steady_clock::now();
+    // The report shares its loops with the helper: started during the run, nudged awake at its end.
+    const bool report_shared =
+        options.work_plane && static_cast<std::size_t>(grains) >= observe::shared_report_min_grains;
+    if (report_shared) detail::start_helper();
     RunResult r;
     r.stats = engine->run(c, stream, supply, observers, options.progress);
+    if (report_shared) detail::nudge_helper();
 
     r.case_ = c;
     r.engine = engine->name();

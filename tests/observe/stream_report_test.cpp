@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dedstream/core/constants.hpp"
+#include "dedstream/core/helper_thread.hpp"
 #include "dedstream/core/random.hpp"
 #include "dedstream/inflow/inflow_source.hpp"
 #include "dedstream/io/case_file.hpp"
@@ -223,4 +224,41 @@ TEST(StreamReport, TheCollisionSplitPartitionsTheBatch) {
         EXPECT_GT(s.collided.value.peak_flux_kg_m2_s, 0.0);
     }
     EXPECT_TRUE(run_case(with({"powder.grains=200"})).stream.collision_split.empty()) << "off by default";
+}
+
+// The caustic's loops run on the caller and the helper thread
+// (core/helper_thread.hpp): its planes, spots, waist and the waist's
+// bootstrap errors are the same bit for bit on one thread, on two, and on two
+// with the helper taking no share; so are the stand-offs' measures (computed
+// beside the caustic). A lognormal powder (spot_size with masses) of 4500
+// grains (from shared_report_min_grains on, the report is shared): its 80
+// planes come in four blocks, the bootstrap's planes from a second walk.
+TEST(StreamReport, TheReportIsTheSameOnOneThreadAndTwo) {
+    ASSERT_LE(shared_report_min_grains, 4500u);
+    const model::Case c = with({"powder.grains=4500", "powder.size_distribution=lognormal"});
+    const int threads = parallel_threads();
+    auto report = [&](int n, bool helper_takes) {
+        set_parallel_threads(n);
+        detail::set_helper_takes_jobs(helper_takes);
+        const RunResult r = run_case(c);
+        detail::set_helper_takes_jobs(true);
+        set_parallel_threads(threads);
+        return r;
+    };
+    const RunResult one = report(1, true), two = report(2, true), withdrawn = report(2, false);
+    ASSERT_TRUE(std::isfinite(one.stream.caustic.waist.z_standard_error_m));
+    for (const RunResult* r : {&two, &withdrawn}) {
+        EXPECT_EQ(r->stream.caustic.z_m, one.stream.caustic.z_m);
+        EXPECT_EQ(r->stream.caustic.d4sigma_m, one.stream.caustic.d4sigma_m);
+        EXPECT_EQ(r->stream.caustic.d86_m, one.stream.caustic.d86_m);
+        EXPECT_EQ(r->stream.caustic.waist.z_m, one.stream.caustic.waist.z_m);
+        EXPECT_EQ(r->stream.caustic.waist.z_standard_error_m, one.stream.caustic.waist.z_standard_error_m);
+        EXPECT_EQ(r->stream.caustic.waist.d86_standard_error_m, one.stream.caustic.waist.d86_standard_error_m);
+        ASSERT_EQ(r->stream.work_plane.size(), one.stream.work_plane.size());
+        for (std::size_t k = 0; k < one.stream.work_plane.size(); ++k) {
+            EXPECT_EQ(r->stream.work_plane[k].measures.value.d86_m, one.stream.work_plane[k].measures.value.d86_m);
+            EXPECT_EQ(r->stream.work_plane[k].measures.standard_error.d86_m,
+                      one.stream.work_plane[k].measures.standard_error.d86_m);
+        }
+    }
 }

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "dedstream/core/helper_thread.hpp"
 #include "dedstream/core/sphere.hpp"
 #include "dedstream/inflow/steady_state.hpp"
 
@@ -92,9 +94,20 @@ const std::vector<PlaneSample>& hits_of(const TrajectoryRecorder::PlanePoints& p
 }
 
 // A plane's crossings as the waist's bootstrap takes them (waist.hpp): squared
-// distances from the mass-weighted centroid, ascending.
-PlaneRadii plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vector<double>& mass,
-                       const std::vector<std::uint32_t>& sample_index) {
+// distances from the mass-weighted centroid, ascending. Sorted as (r2,
+// crossing) pairs by r2 alone: std::sort makes the same comparisons and the
+// same moves as on the crossings' indices compared by their r2 (what it
+// sorted before), so equal radii keep the same order, without looking each r2
+// up through an index.
+struct Radius {
+    double r2;
+    std::uint32_t sample_index;
+};
+
+// Into `out`, whose vectors already hold p.size() slots, with `radii` as scratch: all memory the caller's
+// (on the helper thread, fresh memory is its own heap's, 4 KiB pages at ~8 us a first touch).
+void plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vector<double>& mass,
+                 const std::vector<std::uint32_t>& sample_index, std::vector<Radius>& radii, PlaneRadii& out) {
     double m = 0, mx = 0, my = 0;
     for (const auto& q : p) {
         const double w = mass[static_cast<std::size_t>(q.grain)];
@@ -103,26 +116,82 @@ PlaneRadii plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vect
         my += w * q.y;
     }
     const double cx = m > 0 ? mx / m : 0.0, cy = m > 0 ? my / m : 0.0;
-    // Sorted as (r2, crossing) pairs by r2 alone: std::sort makes the same comparisons and the same moves as on
-    // the crossings' indices compared by their r2 (what it sorted before), so equal radii keep the same order,
-    // without looking each r2 up through an index.
-    struct Radius {
-        double r2;
-        std::uint32_t sample_index;
-    };
-    std::vector<Radius> radii(p.size());
+    radii.resize(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)
         radii[k] = {(p[k].x - cx) * (p[k].x - cx) + (p[k].y - cy) * (p[k].y - cy),
                     sample_index[static_cast<std::size_t>(p[k].grain)]};
     std::sort(radii.begin(), radii.end(), [](const Radius& a, const Radius& b) { return a.r2 < b.r2; });
-    PlaneRadii out;
-    out.r2.resize(radii.size());
-    out.sample_index.resize(radii.size());
     for (std::size_t k = 0; k < radii.size(); ++k) {
         out.r2[k] = radii[k].r2;
         out.sample_index[k] = radii[k].sample_index;
     }
-    return out;
+}
+
+// The caustic's walked planes: a block of planes in a part per worker (1, or 2: halves), each plane's crossing
+// points in room reserved by the caller's thread, as plane_radii's (the same buffers block after block).
+struct WalkedPlanes {
+    std::size_t first = 0, count = 0, mid = 0;
+    std::vector<TrajectoryRecorder::PlanePoints> part[2];
+
+    void start_block(std::size_t first_plane, std::size_t planes, int parts, std::size_t grains) {
+        first = first_plane;
+        count = planes;
+        mid = parts == 1 ? count : (count + 1) / 2;
+        for (int k = 0; k < 2; ++k) {
+            part[k].resize(k == 0 ? mid : count - mid);
+            for (TrajectoryRecorder::PlanePoints& p : part[k]) p.reserve(grains);
+        }
+    }
+    std::size_t begin(int k) const { return k == 0 ? 0 : mid; }
+    std::size_t end(int k) const { return k == 0 ? mid : count; }
+    // Plane `first + k`'s points.
+    const TrajectoryRecorder::PlanePoints& plane(std::size_t k) const {
+        return k < mid ? part[0][k] : part[1][k - mid];
+    }
+};
+
+// Part k of the block: walked (a walk per half costs little more than one for all: most of it is per plane), then
+// each plane's spot, into c's slots.
+void walk_and_measure(const TrajectoryRecorder& paths, const Sample& all, const std::vector<double>& mass,
+                      const std::vector<double>& planes, bool one_mass, WalkedPlanes& walked, int k, CausticReport& c,
+                      std::vector<PlaneSample>& hits) {
+    if (walked.begin(k) == walked.end(k)) return;
+    const auto at = planes.begin() + static_cast<std::ptrdiff_t>(walked.first);
+    paths.first_crossing_points(std::vector<double>(at + static_cast<std::ptrdiff_t>(walked.begin(k)),
+                                                    at + static_cast<std::ptrdiff_t>(walked.end(k))),
+                                walked.part[k]);
+    for (std::size_t i = walked.begin(k); i < walked.end(k); ++i) {
+        const TrajectoryRecorder::PlanePoints& p = walked.plane(i);
+        const SpotSize spot = one_mass ? equal_mass_spot_size(p.size(), all.grains.front().mass_kg,
+                                                              [&](std::size_t j) {
+                                                                  return std::pair{p[j].x, p[j].y};
+                                                              })
+                                       : spot_size(hits_of(p, mass, hits));
+        c.d4sigma_m[walked.first + i] = spot.d4sigma_m;
+        c.d86_m[walked.first + i] = spot.d86_m;
+    }
+}
+
+// The planes [first, first + count) of `points(k)` as the bootstrap takes them, appended to `out`, on this thread
+// and the helper (all memory allocated here: see plane_radii).
+template <class Points>
+void append_plane_radii(Points&& points, std::size_t count, const std::vector<double>& mass,
+                        const std::vector<std::uint32_t>& sample_index, std::vector<PlaneRadii>& out) {
+    const std::size_t at = out.size();
+    out.resize(at + count);
+    std::size_t most = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t n = points(k).size();
+        out[at + k].r2.resize(n);
+        out[at + k].sample_index.resize(n);
+        most = std::max(most, n);
+    }
+    std::vector<Radius> scratch[2];
+    for (std::vector<Radius>& s : scratch) s.reserve(most);
+    for_each_shared(static_cast<std::int64_t>(count), [&](std::int64_t k, int worker) {
+        const auto u = static_cast<std::size_t>(k);
+        plane_radii(points(u), mass, sample_index, scratch[worker], out[at + u]);
+    });
 }
 
 CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, const StreamReportSettings& settings) {
@@ -136,56 +205,64 @@ CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, con
     // points made the caustic a quarter of a 10^4-grain run's wall time).
     // (Under gas drag the blocks are copies of the points the recorder kept.)
     const double max_points_per_block = 1e5;
+    const auto grains = static_cast<std::size_t>(paths.grains());
     const auto block = static_cast<std::size_t>(
-        std::max(1.0, std::floor(max_points_per_block / std::max<double>(1.0, static_cast<double>(paths.grains())))));
-    std::vector<TrajectoryRecorder::PlanePoints> points;
-    std::vector<PlaneSample> hits;
-    // A mono powder's planes need no masses per point (spot_size would find them all equal).
-    const bool one_mass = !all.grains.empty() &&
-                          std::all_of(all.grains.begin(), all.grains.end(),
-                                      [&](const SampleGrain& g) { return g.mass_kg == all.grains.front().mass_kg; });
+        std::max(1.0, std::floor(max_points_per_block / std::max<double>(1.0, static_cast<double>(grains)))));
     const std::vector<double>& planes = settings.caustic_planes_m;
-    for (std::size_t plane = 0; plane < planes.size(); ++plane) {
-        if (plane % block == 0) {
-            const auto first = planes.begin() + static_cast<std::ptrdiff_t>(plane);
-            paths.first_crossing_points(std::vector<double>(first, first + static_cast<std::ptrdiff_t>(
-                                                                               std::min(block, planes.size() - plane))),
-                                        points);
-        }
-        const double z = planes[plane];
-        const TrajectoryRecorder::PlanePoints& p = points[plane % block];
-        const SpotSize spot = one_mass ? equal_mass_spot_size(p.size(), all.grains.front().mass_kg,
-                                                              [&](std::size_t k) {
-                                                                  return std::pair{p[k].x, p[k].y};
-                                                              })
-                                       : spot_size(hits_of(p, mass, hits));
-        c.z_m.push_back(z);
-        c.d4sigma_m.push_back(spot.d4sigma_m);
-        c.d86_m.push_back(spot.d86_m);
-    }
-    c.waist = waist_of(c.z_m, c.d86_m);
-    // The bootstrap's planes: each one's crossings about its centroid, nearest first.
-    std::vector<std::uint32_t> sample_index(static_cast<std::size_t>(paths.grains()), 0);
+    c.z_m = planes;
+    c.d4sigma_m.assign(planes.size(), 0.0);
+    c.d86_m.assign(planes.size(), 0.0);
+    // The bootstrap's resamples, drawn beside the first block's walk when they are kept (a small run's: the draws
+    // are a third of its bootstrap); unused if the waist turns out to be outside the domain.
+    std::vector<std::uint32_t> sample_index(grains, 0);
     std::vector<double> sample_mass(all.grains.size());
     for (std::size_t k = 0; k < all.grains.size(); ++k) {
         sample_index[static_cast<std::size_t>(all.grains[k].grain)] = static_cast<std::uint32_t>(k);
         sample_mass[k] = all.grains[k].mass_kg;
     }
-    bootstrap_waist_errors(c.waist, c.z_m, sample_mass, settings.seed, settings.waist_resamples,
-                           [&](std::size_t first, std::size_t last, std::vector<PlaneRadii>& out) {
-                               if (block >= planes.size()) {  // every plane's points still at hand: no second walk
-                                   for (std::size_t k = first; k <= last; ++k)
-                                       out.push_back(plane_radii(points[k], mass, sample_index));
-                                   return;
-                               }
-                               std::vector<TrajectoryRecorder::PlanePoints> window;
-                               paths.first_crossing_points(
-                                   std::vector<double>(planes.begin() + static_cast<std::ptrdiff_t>(first),
-                                                       planes.begin() + static_cast<std::ptrdiff_t>(last + 1)),
-                                   window);
-                               for (const TrajectoryRecorder::PlanePoints& p : window)
-                                   out.push_back(plane_radii(p, mass, sample_index));
-                           });
+    const bool bootstrap = planes.size() >= 3 && settings.waist_resamples >= 2;
+    Resamples weights(bootstrap ? std::move(sample_mass) : std::vector<double>{}, settings.seed,
+                      bootstrap ? settings.waist_resamples : 0, Resamples::default_keep_bytes,
+                      Resamples::Drawing::by_blocks);
+    // A mono powder's planes need no masses per point (spot_size would find them all equal).
+    const bool one_mass = !all.grains.empty() &&
+                          std::all_of(all.grains.begin(), all.grains.end(),
+                                      [&](const SampleGrain& g) { return g.mass_kg == all.grains.front().mass_kg; });
+    WalkedPlanes walked;
+    std::vector<PlaneSample> hits[2];
+    for (std::size_t first = 0; first < planes.size(); first += block) {
+        const int parts = detail::shared_workers();
+        walked.start_block(first, std::min(block, planes.size() - first), parts, grains);
+        if (!one_mass)
+            for (std::vector<PlaneSample>& h : hits) h.reserve(grains);
+        const std::size_t draws = first == 0 ? weights.kept_blocks() : 0;
+        // The walk's parts first, then the draws' blocks.
+        for_each_shared(static_cast<std::int64_t>(parts) + static_cast<std::int64_t>(draws), [&](std::int64_t item,
+                                                                                                 int worker) {
+            if (item < parts)
+                walk_and_measure(paths, all, mass, planes, one_mass, walked, static_cast<int>(item), c, hits[worker]);
+            else
+                weights.draw_kept_block(static_cast<std::size_t>(item - parts));
+        });
+    }
+    c.waist = waist_of(c.z_m, c.d86_m);
+    // The bootstrap's planes: each one's crossings about its centroid, nearest first.
+    bootstrap_waist_errors(
+        c.waist, c.z_m, weights, [&](std::size_t first, std::size_t last, std::vector<PlaneRadii>& out) {
+            const std::size_t count = last + 1 - first;
+            if (block >= planes.size()) {  // every plane's points still at hand: no second walk
+                append_plane_radii(
+                    [&](std::size_t k) -> const auto& { return walked.plane(first + k); }, count, mass, sample_index,
+                    out);
+                return;
+            }
+            std::vector<TrajectoryRecorder::PlanePoints> window;
+            paths.first_crossing_points(std::vector<double>(planes.begin() + static_cast<std::ptrdiff_t>(first),
+                                                            planes.begin() + static_cast<std::ptrdiff_t>(last + 1)),
+                                        window);
+            append_plane_radii(
+                [&](std::size_t k) -> const auto& { return window[k]; }, count, mass, sample_index, out);
+        });
     return c;
 }
 
@@ -251,10 +328,24 @@ StreamReport make_stream_report(const TrajectoryRecorder& paths, const CollidedF
                                 const StreamReportSettings& settings) {
     StreamReport r;
     const Sample all = sample_of(paths, settings.density_kg_m3, [](std::int64_t) { return true; });
-    r.work_plane = measure_planes(paths, all, settings, settings.keep_crossings ? &r.crossings : nullptr);
+    std::optional<detail::HelperOff> alone;
+    if (all.grains.size() < shared_report_min_grains) alone.emplace();
+    auto measure_standoffs = [&] {
+        r.work_plane = measure_planes(paths, all, settings, settings.keep_crossings ? &r.crossings : nullptr);
+    };
+    // The stand-offs' measures on the helper, when it is free, while the caustic shares the rest; only for a
+    // small sample: their memory (~160 bytes a grain) is then held beside the caustic's, not after it.
+    constexpr std::size_t standoffs_beside_caustic_max_grains = 20000;
+    if (all.grains.size() <= standoffs_beside_caustic_max_grains) {
+        SharedTask standoffs(measure_standoffs);
+        r.caustic = caustic_of(paths, all, settings);
+        standoffs.finish();
+    } else {
+        measure_standoffs();
+        r.caustic = caustic_of(paths, all, settings);
+    }
     if (settings.keep_crossings)
         for (std::int64_t g = 0; g < paths.grains(); ++g) r.grain_radius_m.push_back(paths.radius_m(g));
-    r.caustic = caustic_of(paths, all, settings);
     r.steady_state = steady_state_of(paths, collided, settings);
     if (settings.split_by_collision)
         r.collision_split = collision_split_of(paths, collided, all.grains.size(), settings);

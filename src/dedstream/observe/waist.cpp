@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "dedstream/core/helper_thread.hpp"
 #include "dedstream/core/random.hpp"
 #include "dedstream/observe/work_plane.hpp"
 
@@ -122,12 +123,13 @@ Waist waist_of(const std::vector<double>& z_m, const std::vector<double>& d86_m)
     return w;
 }
 
-Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples, std::size_t keep_bytes)
+Resamples::Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples, std::size_t keep_bytes,
+                     Drawing drawing)
     : mass_(std::move(sample_mass_kg)), seed_(seed), resamples_(std::max(resamples, 0)) {
-    const std::size_t blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
-    if (blocks * mass_.size() * sizeof(Counts) > keep_bytes) return;
-    kept_.resize(blocks * mass_.size());
-    for (std::size_t b = 0; b < blocks; ++b) draw_block(b, kept_.data() + b * mass_.size());
+    if (blocks() * mass_.size() * sizeof(Counts) > keep_bytes) return;
+    kept_.resize(blocks() * mass_.size());
+    if (drawing == Drawing::now)
+        for (std::size_t b = 0; b < blocks(); ++b) draw_kept_block(b);
 }
 
 // Resamples [lanes block, lanes (block + 1)): each grain's count, 0 in the lanes past the last resample. One
@@ -217,25 +219,51 @@ void d86_of_block(const PlaneRadii& plane, const Resamples::Lanes* weights, std:
 
 std::vector<std::vector<double>> Resamples::d86(const std::vector<PlaneRadii>& planes) const {
     std::vector<std::vector<double>> out(static_cast<std::size_t>(resamples_), std::vector<double>(planes.size(), nan));
-    const std::size_t grains = mass_.size(), blocks = (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes;
-    std::vector<Counts> drawn(kept_.empty() ? grains : 0);
-    std::vector<Lanes> weights(grains);
-    std::vector<Sums> kept;
-    for (std::size_t b = 0; b < blocks; ++b) {
-        const Counts* counts = drawn.data();
-        if (kept_.empty())
-            draw_block(b, drawn.data());
-        else
+    const std::size_t grains = mass_.size();
+    // Each worker's scratch: a block's counts (when not kept), weights and running sums.
+    struct Scratch {
+        std::vector<Counts> drawn;
+        std::vector<Lanes> weights;
+        std::vector<Sums> kept;
+    } scratch[2];
+    // Blocks on two workers when the second's weights are small (they are 128 bytes a grain: 10^6 grains would
+    // take 128 MB more), else on this thread alone. Scratch allocated here: on the helper thread, fresh memory is
+    // its own heap's (4 KiB pages at ~8 us a first touch).
+    constexpr std::size_t second_worker_bytes = std::size_t{8} << 20;
+    const int workers = grains * sizeof(Lanes) <= second_worker_bytes ? detail::shared_workers() : 1;
+    std::size_t most = 0;
+    for (const PlaneRadii& p : planes) most = std::max(most, p.r2.size());
+    for (int w = 0; w < workers; ++w) {
+        Scratch& s = scratch[w];
+        s.drawn.resize(kept_.empty() ? grains : 0);
+        s.weights.resize(grains);
+        s.kept.reserve(most / stride);
+    }
+    // A block's resamples write only their own rows of `out`.
+    auto resample_block = [&](std::int64_t block, int worker) {
+        const auto b = static_cast<std::size_t>(block);
+        Scratch& s = scratch[worker];
+        const Counts* counts = nullptr;
+        if (kept_.empty()) {
+            draw_block(b, s.drawn.data());
+            counts = s.drawn.data();
+        } else {
             counts = kept_.data() + b * grains;
-        weigh(counts, weights.data());
+        }
+        weigh(counts, s.weights.data());
         const std::size_t used = std::min(lanes, static_cast<std::size_t>(resamples_) - b * lanes);
         for (std::size_t p = 0; p < planes.size(); ++p) {
             if (planes[p].r2.empty()) continue;
             double d86[lanes];
-            d86_of_block(planes[p], weights.data(), used, kept, d86);
+            d86_of_block(planes[p], s.weights.data(), used, s.kept, d86);
             for (std::size_t l = 0; l < used; ++l) out[b * lanes + l][p] = d86[l];
         }
-    }
+    };
+    const auto n = static_cast<std::int64_t>(blocks());
+    if (workers == 2)
+        for_each_shared(n, resample_block);
+    else
+        for (std::int64_t b = 0; b < n; ++b) resample_block(b, 0);
     return out;
 }
 

@@ -60,10 +60,18 @@ struct PlaneRadii {
 class Resamples {
 public:
     static constexpr std::size_t default_keep_bytes = std::size_t{32} << 20;
+    // Drawn now, or (Drawing::by_blocks) block by block by the caller through
+    // draw_block, e.g. on two threads while the caustic's planes are walked.
+    enum class Drawing { now, by_blocks };
     Resamples(std::vector<double> sample_mass_kg, std::uint64_t seed, int resamples,
-              std::size_t keep_bytes = default_keep_bytes);
+              std::size_t keep_bytes = default_keep_bytes, Drawing drawing = Drawing::now);
     int count() const { return resamples_; }
-    // The d86 of every plane for every resample, [resample][plane].
+    // The blocks of `lanes` resamples kept (0 when they do not fit: d86 draws them at each call).
+    std::size_t kept_blocks() const { return kept_.empty() ? 0 : blocks(); }
+    // Draws kept block b (b < kept_blocks(); each block exactly once before d86, on any thread).
+    void draw_kept_block(std::size_t b) { draw_block(b, kept_.data() + b * mass_.size()); }
+    // The d86 of every plane for every resample, [resample][plane]; its blocks
+    // of resamples on this thread and the helper (core/helper_thread.hpp).
     std::vector<std::vector<double>> d86(const std::vector<PlaneRadii>& planes) const;
     // Sixteen resamples' weighted masses of one grain side by side (two cache
     // lines), two to a vector (GCC and Clang's vector extension; SSE2 on
@@ -85,6 +93,7 @@ public:
     };
 
 private:
+    std::size_t blocks() const { return (static_cast<std::size_t>(resamples_) + lanes - 1) / lanes; }
     void draw_block(std::size_t block, Counts* out) const;
     void weigh(const Counts* counts, Lanes* out) const;
     std::vector<double> mass_;
@@ -100,6 +109,9 @@ private:
 template <class Radii>
 void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const std::vector<double>& sample_mass_kg,
                             std::uint64_t seed, int resamples, Radii&& radii);
+// The same with the resamples already at hand (drawn, if kept).
+template <class Radii>
+void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const Resamples& weights, Radii&& radii);
 
 // The d86 of every plane of `planes` for every resample, [resample][plane]
 // (the work of bootstrap_waist_errors, separated for its test).
@@ -112,11 +124,22 @@ std::vector<std::vector<double>> resampled_d86(const std::vector<PlaneRadii>& pl
 bool waist_errors_from(const std::vector<std::vector<double>>& d86, const std::vector<double>& z_m, std::size_t first,
                        bool first_is_domain_edge, bool last_is_domain_edge, Waist& waist);
 
+// Whether a waist has errors to bootstrap (with that many resamples on that many planes).
+inline bool waist_bootstrapped(const Waist& waist, std::size_t planes, int resamples) {
+    return !waist.outside_domain && waist.z_m == waist.z_m && planes >= 3 && resamples >= 2;
+}
+
 template <class Radii>
 void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const std::vector<double>& sample_mass_kg,
                             std::uint64_t seed, int resamples, Radii&& radii) {
-    if (waist.outside_domain || !(waist.z_m == waist.z_m) || z_m.size() < 3 || resamples < 2) return;
-    const Resamples weights(sample_mass_kg, seed, resamples);
+    if (!waist_bootstrapped(waist, z_m.size(), resamples)) return;
+    bootstrap_waist_errors(waist, z_m, Resamples(sample_mass_kg, seed, resamples), radii);
+}
+
+template <class Radii>
+void bootstrap_waist_errors(Waist& waist, const std::vector<double>& z_m, const Resamples& weights, Radii&& radii) {
+    const int resamples = weights.count();
+    if (!waist_bootstrapped(waist, z_m.size(), resamples)) return;
     // d86[resample][plane - lo] of the planes [lo, hi] resampled so far. A plane's d86 depends on that plane and
     // the resample's weights alone, so a wider window resamples only the planes it adds, in one pass over the
     // resamples (the same numbers as resampling the whole window again).
