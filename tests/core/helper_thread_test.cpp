@@ -36,6 +36,18 @@ public:
     ~HelperBusy() { detail::set_helper_takes_jobs(true); }
 };
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool built_with_address_sanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool built_with_address_sanitizer = true;
+#else
+constexpr bool built_with_address_sanitizer = false;
+#endif
+#else
+constexpr bool built_with_address_sanitizer = false;
+#endif
+
 }  // namespace
 
 // Every item once, on any thread count, with the helper taking jobs or not;
@@ -189,7 +201,11 @@ TEST(HelperThread, AForkedChildRunsItsLoopsAloneAndExits) {
         });
         SharedTask task([&] { ++runs; });
         task.finish();
-        std::exit(runs == 101 && elsewhere == 0 ? 0 : 1);
+        const int verdict = runs == 101 && elsewhere == 0 ? 0 : 3;
+        // exit() runs the static destructors (where a helper joined at exit had hung); under AddressSanitizer
+        // its leak check at exit would count the OpenMP runtime's state for threads the child does not have.
+        if (built_with_address_sanitizer) _exit(verdict);
+        std::exit(verdict);
     }
     int status = 0;
     pid_t done = 0;
@@ -202,7 +218,7 @@ TEST(HelperThread, AForkedChildRunsItsLoopsAloneAndExits) {
         FAIL() << "the forked child did not exit in 60 s";
     }
     ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << "the child's loop ran elsewhere or not every item";
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "status 3: the child's loop ran elsewhere or missed items";
 }
 
 // While a HelperOff lives, this thread's loops run on it alone (small work);

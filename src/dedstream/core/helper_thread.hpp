@@ -1,11 +1,11 @@
 #pragma once
 // Work shared with one helper thread that the caller never waits for unless
-// the helper has started it: for the short loops of a small run (the
-// caustic's walks, sorts and resamples of a 1000-grain case, 0.05-0.3 ms
-// each), where an OpenMP team does not pay. Its end is a barrier: a loop
-// started while the other core is busy waits for the woken thread to be
-// scheduled (~12 ms, a scheduler slice; core/parallel.hpp), longer than the
-// whole loop. Here the caller takes items too and, when none is left,
+// the helper has started it: for short loops (the stream report's caustic:
+// walks, sorts and resamples of 0.1-2 ms each from 4000 to 10^4 grains),
+// where an OpenMP team does not pay. Its end is a barrier: a loop started
+// while the other core is busy waits for the woken thread to be scheduled
+// (~12 ms, a scheduler slice; core/parallel.hpp), longer than the whole
+// loop. Here the caller takes items too and, when none is left,
 // withdraws the helper's share if the helper has not begun it: a busy
 // machine costs the caller nothing but doing the work itself.
 //
