@@ -1,7 +1,7 @@
 add_executable(dedstream main.cpp run_command.cpp collide_command.cpp sweep_command.cpp reproduce_command.cpp plot_command.cpp
                          calibrate_command.cpp
                          interrupt.cpp progress_bar.cpp number_options.cpp mpi_sweep.cpp
-                         mpi_slabs.cpp)
+                         mpi_slabs.cpp huge_page_restart.cpp)
 target_link_libraries(dedstream PRIVATE dedstream_lib CLI11::CLI11)
 # Start-up (top CMakeLists.txt, DEDSTREAM_STATIC_RUNTIME): libstdc++ and GCC's OpenMP runtime linked statically;
 # libgomp.a comes before the library's libgomp.so on the link line, which --as-needed then leaves out. Not under

@@ -16,6 +16,7 @@
 #include "dedstream/gas/vtk_field.hpp"
 #include "dedstream/io/key_schema.hpp"
 #include "dedstream/version.hpp"
+#include "huge_page_restart.hpp"
 
 namespace {
 
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
     // Before anything large is allocated: a small run's ~1000 fresh 4 KiB pages had cost it 8 ms in page faults
     // (core/huge_page_heap.hpp); a few system calls, no memory touched.
     dedstream::memory::put_heap_on_huge_pages(std::size_t{28} << 20);
+    dedstream::app::remember_command_line(argc, argv);  // a large run starts again with its arguments
     CLI::App app{
         "dedstream: the powder stream of a coaxial DED nozzle (discrete outlets or an annular gap), grain by grain"};
     app.formatter(std::make_shared<AllowedValuesFormatter>());  // before the commands, which inherit it

@@ -27,6 +27,7 @@
 #include "dedstream/model/presets.hpp"
 #include "dedstream/model/size_distribution.hpp"
 #include "dedstream/simulation.hpp"
+#include "huge_page_restart.hpp"
 #include "interrupt.hpp"
 #include "mpi_slabs.hpp"
 #include "mpi_sweep.hpp"
@@ -312,7 +313,7 @@ std::string wrote(const RunArgs& args, const RunResult& r) {
     return fmt::format("  wrote {}: {}", args.out_dir, files);
 }
 
-int run_interruptible(const RunArgs& args);
+int run_interruptible(const RunArgs& args, const std::vector<std::filesystem::path>& created);
 
 // Ctrl-C of a run: the engine's progress reports and the steps of writing --out look for it, and the run
 // ends there, with nothing of it written (exit 130).
@@ -349,7 +350,7 @@ int run(const RunArgs& args) {
     const std::vector<std::filesystem::path> created =
         args.out_given ? directories_to_create(args.out_dir) : std::vector<std::filesystem::path>{};
     try {
-        return run_interruptible(args);
+        return run_interruptible(args, created);
     } catch (const RunInterrupted&) {
         // The run's files are gone (write_run_directory takes back what it wrote); so go the directories it
         // made, each only while empty (what else is in them is not the run's).
@@ -362,7 +363,7 @@ int run(const RunArgs& args) {
     }
 }
 
-int run_interruptible(const RunArgs& args) {
+int run_interruptible(const RunArgs& args, const std::vector<std::filesystem::path>& created) {
     const auto threads =
         integer_option("--threads", args.threads, 0, 1024, "an integer from 0 to 1024; 0 for all cores");
     if (threads > 0) set_parallel_threads(static_cast<int>(threads));
@@ -380,6 +381,7 @@ int run_interruptible(const RunArgs& args) {
                                         args.vtk ? "--vtk" : (args.write_inflow ? "--write-inflow" : "--output")));
     request.inflow_file = args.inflow_file;
     const io::PreparedRun prepared = io::prepare_run(request);  // refuses what cannot run before any work
+    restart_on_huge_pages_if_large(prepared.estimate.seconds, args.quiet, created);  // before any output
     for (const std::string& w : prepared.warnings) fmt::print(stderr, "dedstream run: warning: {}\n", w);
     StopOnInterrupt::check();
     const engines::CostEstimate& estimate = prepared.estimate;

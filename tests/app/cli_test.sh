@@ -531,5 +531,30 @@ check laser_run 0 'at   13 mm: attenuation 0\.[0-9]+ .*melted' -- "$bin" run --q
     head -1 "$tmp/laser/crossings.csv" | grep -q ',contacts_before$' && passes=$((passes+1)) ||
     { echo "FAIL laser_off: a run without the laser kept a map, a laser section or the columns"; fails=$((fails+1)); }
 
+# A large run starts again with glibc's heap on huge pages (app/huge_page_restart.hpp), once, with the same
+# results; DEDSTREAM_HUGE_PAGES=always restarts any run, a user's own glibc.malloc.hugetlb keeps it from it.
+strip_walls='import json,sys
+def s(x):
+    if isinstance(x, dict): return {k: s(v) for k, v in x.items() if k not in ("wall_seconds", "grain_steps_per_second")}
+    if isinstance(x, list): return [s(v) for v in x]
+    return x
+print(json.dumps(s(json.load(open(sys.argv[1]))), sort_keys=True))'
+if grep -q -E '\[(always|madvise)\]' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null; then
+    DEDSTREAM_HUGE_PAGES=always "$bin" run --json --set powder.grains=80 >"$tmp/hp_on.json" 2>"$tmp/hp_on.err"
+    DEDSTREAM_HUGE_PAGES=off "$bin" run --json --set powder.grains=80 >"$tmp/hp_off.json" 2>"$tmp/hp_off.err"
+    [ "$(grep -c 'starting again with glibc.s heap on huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1)' "$tmp/hp_on.err")" = 1 ] &&
+        ! grep -q 'starting again' "$tmp/hp_off.err" &&
+        [ "$($py -c "$strip_walls" "$tmp/hp_on.json")" = "$($py -c "$strip_walls" "$tmp/hp_off.json")" ] &&
+        passes=$((passes+1)) || { echo "FAIL huge_pages_restart: not once, or other results"; cat "$tmp/hp_on.err"; fails=$((fails+1)); }
+    GLIBC_TUNABLES=glibc.malloc.hugetlb=0 DEDSTREAM_HUGE_PAGES=always "$bin" run --json --set powder.grains=20 \
+        >/dev/null 2>"$tmp/hp_user.err"
+    ! grep -q 'starting again' "$tmp/hp_user.err" && passes=$((passes+1)) ||
+        { echo "FAIL huge_pages_user_setting: restarted over the user's glibc.malloc.hugetlb"; fails=$((fails+1)); }
+    # --out into directories the first process made: the new one makes them again and writes its files there.
+    DEDSTREAM_HUGE_PAGES=always "$bin" run --quiet --set powder.grains=40 --out "$tmp/hp/a/b" >/dev/null 2>&1 &&
+        [ -s "$tmp/hp/a/b/summary.json" ] && passes=$((passes+1)) ||
+        { echo "FAIL huge_pages_out: no summary in the new directories"; fails=$((fails+1)); }
+fi
+
 echo "cli: $passes passed, $fails failed"
 [ "$fails" = 0 ]
