@@ -56,7 +56,14 @@ void restart_on_huge_pages_if_large(double estimated_seconds, bool quiet,
                                     const std::vector<std::filesystem::path>& created) {
 #if defined(__linux__) && defined(__GLIBC__)
     const char* setting = std::getenv("DEDSTREAM_HUGE_PAGES");
-    const std::string_view mode = setting ? setting : "";
+    std::string_view mode = setting ? setting : "";
+    if (!mode.empty() && mode != "off" && mode != "auto" && mode != "always") {
+        std::fprintf(stderr,
+                     "dedstream run: warning: DEDSTREAM_HUGE_PAGES=%s is not one of off, auto, always: taken as "
+                     "auto\n",
+                     setting);
+        mode = "auto";
+    }
     if (mode == "off" || command_line.empty()) return;
     if (mode != "always" && !(estimated_seconds >= 1.0)) return;
     const std::optional<std::string> tunables = tunables_with_huge_pages(std::getenv("GLIBC_TUNABLES"));

@@ -17,7 +17,8 @@
 // glibc.malloc.hugetlb (which also keeps the new process from starting
 // again), under an MPI launcher, where the kernel's transparent huge pages
 // are off, or with DEDSTREAM_HUGE_PAGES=off; DEDSTREAM_HUGE_PAGES=always
-// restarts any run (for the tests). Only where memory lies changes: the
+// restarts any run (for the tests), auto (or unset) is the default, and any
+// other value is warned about and taken as auto. Only where memory lies changes: the
 // results are the same.
 #include <filesystem>
 #include <optional>

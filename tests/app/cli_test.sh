@@ -550,6 +550,8 @@ if grep -q -E '\[(always|madvise)\]' /sys/kernel/mm/transparent_hugepage/enabled
         >/dev/null 2>"$tmp/hp_user.err"
     ! grep -q 'starting again' "$tmp/hp_user.err" && passes=$((passes+1)) ||
         { echo "FAIL huge_pages_user_setting: restarted over the user's glibc.malloc.hugetlb"; fails=$((fails+1)); }
+    check huge_pages_bad_setting 0 'DEDSTREAM_HUGE_PAGES=sometimes is not one of off, auto, always: taken as auto' -- \
+        env DEDSTREAM_HUGE_PAGES=sometimes "$bin" run --quiet --set powder.grains=20
     # --out into directories the first process made: the new one makes them again and writes its files there.
     DEDSTREAM_HUGE_PAGES=always "$bin" run --quiet --set powder.grains=40 --out "$tmp/hp/a/b" >/dev/null 2>&1 &&
         [ -s "$tmp/hp/a/b/summary.json" ] && passes=$((passes+1)) ||
