@@ -75,9 +75,10 @@ struct StreamReportSettings {
 // the helper thread (core/helper_thread.hpp) when more than one thread is
 // allowed. Below it, in a fresh process, the helper's start and its first
 // touches of memory cost what sharing saves: the 1000-grain case as a whole
-// process took the same time with and without (new/old wall 0.98-1.01,
-// alternating runs), with 12 % more CPU; 5000 grains took 1.6 % less, 10^4
-// grains 4 % less (docs/notes/2026-12-25-report-on-two-threads.md).
+// process took the same time or longer with it (bench/small_runs --runs 21
+// --dedstream B, each build in turn: 14.1 ms against 13.5), with 12 % more
+// CPU; 5000 grains took 2-4 % less, 10^4 grains 4 % less
+// (docs/notes/2026-12-25-report-on-two-threads.md).
 inline constexpr std::size_t shared_report_min_grains = 4000;
 
 // `paths` must have been finish()ed.
