@@ -2,7 +2,12 @@
 //   build/bench/kernels_bench
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <bit>
+#include <vector>
+
 #include "dedstream/contact/contact_law.hpp"
+#include "dedstream/core/radix_sort.hpp"
 #include "dedstream/core/random.hpp"
 #include "dedstream/engines/time_stepper.hpp"
 #include "dedstream/engines/two_grain_impact.hpp"
@@ -57,5 +62,49 @@ static void BM_TwoGrainImpact(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(engines::simulate_impact(s));
 }
 BENCHMARK(BM_TwoGrainImpact);
+
+// The caustic's sort of a plane's squared radii (observe/stream_report.cpp): std::sort against the radix sort
+// it uses, on N crossings of a uniform spot (--benchmark_filter=Sort). Sixteen spots in turn: sorting the same
+// one again and again, the branch predictor learns its comparisons (std::sort of 1000 took 6 us, not 30-40).
+namespace {
+struct Radius {
+    double r2;
+    std::uint32_t index;
+};
+std::vector<std::vector<Radius>> spots_radii(std::size_t n) {
+    RandomGenerator rng(2, RandomStream::grain_placement);
+    std::vector<std::vector<Radius>> spots(16, std::vector<Radius>(n));
+    for (std::vector<Radius>& radii : spots)
+        for (std::size_t k = 0; k < n; ++k) {
+            const double x = 1e-3 * (rng.uniform() - 0.5), y = 1e-3 * (rng.uniform() - 0.5);
+            radii[k] = {x * x + y * y, static_cast<std::uint32_t>(k)};
+        }
+    return spots;
+}
+}  // namespace
+
+static void BM_SortRadiiStdSort(benchmark::State& state) {
+    const auto spots = spots_radii(static_cast<std::size_t>(state.range(0)));
+    std::vector<Radius> work;
+    std::size_t next = 0;
+    for (auto _ : state) {
+        work = spots[next++ % spots.size()];
+        std::sort(work.begin(), work.end(), [](const Radius& a, const Radius& b) { return a.r2 < b.r2; });
+        benchmark::DoNotOptimize(work.data());
+    }
+}
+BENCHMARK(BM_SortRadiiStdSort)->Arg(1000)->Arg(100000);
+
+static void BM_SortRadiiRadix(benchmark::State& state) {
+    const auto spots = spots_radii(static_cast<std::size_t>(state.range(0)));
+    std::vector<Radius> work, spare;
+    std::size_t next = 0;
+    for (auto _ : state) {
+        work = spots[next++ % spots.size()];
+        radix_sort_by_key(work, spare, [](const Radius& r) { return std::bit_cast<std::uint64_t>(r.r2); });
+        benchmark::DoNotOptimize(work.data());
+    }
+}
+BENCHMARK(BM_SortRadiiRadix)->Arg(1000)->Arg(100000);
 
 BENCHMARK_MAIN();

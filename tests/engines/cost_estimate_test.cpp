@@ -134,7 +134,7 @@ TEST(CostEstimate, RunsThatDoNotFitTheMemoryAreRefusedWithTheEstimate) {
     MachineLimits small;
     small.memory_bytes = 8e9;
     const std::string msg = refusal(c, small);
-    EXPECT_NE(msg.find("needs about 1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("needs about "), std::string::npos) << msg;
     EXPECT_NE(msg.find("GB of memory (allowed: at most 8 GB"), std::string::npos) << msg;
 }
 

@@ -43,12 +43,16 @@ void expect_same(const Event& a, const Event& b, int n) {
 
 // The calendar queue is the fast path of a plain heap: it must pop exactly the
 // same sequence, with ties, events in the current bucket, events beyond the
-// ring (the overflow heap) and long empty stretches (bucket jumps).
-TEST(EventQueue, PopsTheSameSequenceAsABinaryHeap) {
+// ring (the overflow heap) and long empty stretches (bucket jumps), whatever
+// the ring's size (a word of its occupancy bits, a part of one, several and
+// a last part: the skip over empty buckets reads them).
+class EventQueueRing : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(EventQueueRing, PopsTheSameSequenceAsABinaryHeap) {
     const double width = 1e-7;
-    EventQueue calendar(width, 64);
+    EventQueue calendar(width, GetParam());
     HeapQueue heap;
-    std::mt19937_64 rng(7);
+    std::mt19937_64 rng(7 + GetParam());
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     double now = 0.0;
     int pops = 0;
@@ -83,6 +87,32 @@ TEST(EventQueue, PopsTheSameSequenceAsABinaryHeap) {
     while (!heap.heap.empty()) expect_same(calendar.pop(), heap.pop(), pops++);
     EXPECT_TRUE(calendar.empty());
     EXPECT_GT(pops, 20000);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, EventQueueRing, ::testing::Values(1, 3, 64, 100, 4096));
+
+// A sparse agenda, as a small run's: a few events far apart in a large ring, found across its empty buckets
+// (and across the ring's end) in time order.
+TEST(EventQueue, FindsFewEventsAcrossEmptyBuckets) {
+    const double width = 1e-7;
+    EventQueue calendar(width, 4096);
+    HeapQueue heap;
+    std::mt19937_64 rng(11);
+    double now = 0.0;
+    int pops = 0;
+    for (int round = 0; round < 3000; ++round) {
+        const double t = now + width * static_cast<double>(rng() % 6000) + width * 0.5;
+        const Event e = make_event(EventKind::cross, t, static_cast<std::int64_t>(rng() % 50));
+        calendar.push(e);
+        heap.push(e);
+        if (rng() % 2) {
+            const Event want = heap.pop();
+            expect_same(calendar.pop(), want, pops++);
+            now = want.time;
+        }
+    }
+    while (!heap.heap.empty()) expect_same(calendar.pop(), heap.pop(), pops++);
+    EXPECT_TRUE(calendar.empty());
 }
 
 // Simultaneous touches are ordered by their grains, not by who predicted

@@ -351,7 +351,11 @@ TEST(FastEngineGas, TheEngineCountsItsWork) {
         for (const std::int64_t n : s.events) events += n;
         EXPECT_EQ(events, r.stats.events) << what;
         EXPECT_EQ(s.events[0], 300) << what;  // one insertion each
-        EXPECT_GT(s.crossings_lateral, 0) << what;
+        if (gas == model::GasModel::none) {
+            EXPECT_EQ(s.crossings_lateral, 0) << what;  // columns: cells span the domain across the axis
+        } else {
+            EXPECT_GT(s.crossings_lateral, 0) << what;
+        }
         EXPECT_GT(s.crossings_axial, 0) << what;
         EXPECT_LE(s.crossings_lateral + s.crossings_axial, s.events[4]) << what;
         EXPECT_GT(s.pair_predictions, 300) << what;

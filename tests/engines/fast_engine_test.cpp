@@ -152,6 +152,45 @@ TEST(FastEngine, ThreeGrainContactMatchesTheReferenceEngine) {
     }
 }
 
+// A grain enters beside a grain already in a contact (a stepped grain, whose
+// watch listed its free neighbours before this one existed) and flies into it
+// while that contact lasts: the stepped grain's watch must take the newcomer
+// in when it is made free, or the touch is missed until the watch is listed
+// again, hundreds of steps later (the grains would pass into each other).
+TEST(FastEngine, AGrainMadeFreeBesideAContactIsWatchedFromItsFirstStep) {
+    const double r = 15e-6, D = 2 * r;
+    const Vec3 centre{0, 0, 6e-3}, drift{0, 0, 9.0};
+    const Vec3 g{0, 0, standard_gravity_m_s2};
+    const double v1 = 3.0, t1 = 10e-9;    // grain 1 hits grain 0 head-on at t1 (a contact of ~13 ns)
+    const double t_in = 14e-9;            // grain 2 enters 4 ns into it, 60 nm off grain 0's surface,
+    const double v2 = 30.0, gap = 60e-9;  // closing at 30 m/s: it touches grain 0 ~2 ns later
+    std::vector<inflow::InflowGrain> grains = {
+        grain(0, centre, drift),
+        grain(1, centre + Vec3{D + v1 * t1, 0, 0}, drift + Vec3{-v1, 0, 0}),
+        grain(2, centre + drift * t_in + g * (0.5 * t_in * t_in) + Vec3{0, -(D + gap), 0}, drift + Vec3{0, v2, 0}),
+    };
+    grains[2].time_s = t_in;
+    const RunResult a = run_listed(model::EngineKind::reference, grains);
+    const RunResult b = run_listed(model::EngineKind::fast, grains);
+    auto contact = [](const RunResult& run, std::int64_t i, std::int64_t j) -> const observe::ContactRecord* {
+        for (const observe::ContactRecord& c : run.contact_log)
+            if (std::min(c.grain_i, c.grain_j) == i && std::max(c.grain_i, c.grain_j) == j) return &c;
+        return nullptr;
+    };
+    const observe::ContactRecord* first_a = contact(a, 0, 1);
+    const observe::ContactRecord* late_a = contact(a, 0, 2);
+    const observe::ContactRecord* late_b = contact(b, 0, 2);
+    ASSERT_NE(first_a, nullptr);
+    ASSERT_NE(late_a, nullptr);
+    ASSERT_NE(late_b, nullptr);
+    EXPECT_GT(late_a->onset_time_s, t_in);
+    EXPECT_LT(late_a->onset_time_s, first_a->end_time_s);  // while grain 0 is stepped
+    EXPECT_NEAR(late_b->onset_time_s, late_a->onset_time_s, 1e-17);
+    EXPECT_EQ(late_b->steps, late_a->steps);
+    EXPECT_LT(relative_error(late_b->velocity_after_i, late_a->velocity_after_i), 1e-8);
+    EXPECT_LT(relative_error(late_b->velocity_after_j, late_a->velocity_after_j), 1e-8);
+}
+
 namespace {
 struct FreeFlights final : observe::Observer {
     std::map<std::int64_t, std::vector<std::pair<double, std::pair<Vec3, Vec3>>>> starts;

@@ -104,10 +104,12 @@ double precision_limit_s(const model::Case& c, const inflow::LaunchSpeeds& speed
 
 // Events per grain of the fast engine: entry, exit and a few touch predictions,
 // plus crossings of its cells (without gas the engine's choice for the
-// stream's density, FastEngine's ballistic_cell_edges_diameters; with gas, as
+// stream's density, FastEngine's ballistic_cell_edges_diameters, columns that
+// span the domain across the axis: no sideways crossings; with gas, as
 // calibrated against the runs with drag, 16 diameters across the axis and 2
 // along it): a grain flies from its outlet across the axis, and gravity speeds
-// it up against the cells' drift.
+// it up against the cells' drift. (The base, 4, from counted runs of 2000
+// grains of 15, 45 and 75 um: 9.9, 4.0 and 3.0 events a grain.)
 // The cells are sized for the largest grain (a size distribution's r_max).
 double fast_events_per_grain(const model::Case& c, const inflow::LaunchSpeeds& speeds, double crossing_s) {
     const double d = 2.0 * model::SizeDistribution::of(c.powder).max_radius_m();
@@ -120,7 +122,7 @@ double fast_events_per_grain(const model::Case& c, const inflow::LaunchSpeeds& s
         c.nozzle.kind == model::NozzleKind::annular ? c.nozzle.annulus_outer_m : c.nozzle.radial_offset_m;
     const double sideways = 2.0 * head + v * std::sin(c.process.dispersion_rad) * crossing_s;
     const double along = 0.5 * standard_gravity_m_s2 * crossing_s * crossing_s;
-    return 6.0 + sideways / (cells.x * d) + along / (cells.z * d);
+    return 4.0 + sideways / (cells.x * d) + along / (cells.z * d);  // sideways / infinity = 0 for columns
 }
 
 // The contacts of a run, from the streams crossing each other (the outlets'

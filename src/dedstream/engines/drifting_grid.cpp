@@ -2,18 +2,27 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
+#include <stdexcept>
 
 namespace dedstream::engines {
 
 DriftingGrid::DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains,
                            bool keep_lines)
     : edge_(edge_m),
+      columns_(std::isinf(edge_m.x)),
       inv_edge_{1.0 / edge_m.x, 1.0 / edge_m.y, 1.0 / edge_m.z},
       drift_(drift_m_s),
       keep_lines_(keep_lines),
       in_entry_(keep_lines ? 0 : Entry::near_capacity),
       place_(max_grains),
       cell_of_grain_(max_grains) {
+    auto positive = [](double e) { return e > 0.0; };  // NaN fails
+    if (!positive(edge_m.x) || !positive(edge_m.y) || !positive(edge_m.z) || !std::isfinite(edge_m.z) ||
+        std::isinf(edge_m.x) != std::isinf(edge_m.y))
+        throw std::invalid_argument(
+            "drifting grid: cell edges must be positive, finite along the axis, and across it both finite or both "
+            "infinite (columns)");
     const std::size_t buckets = std::bit_ceil(std::clamp<std::size_t>(bucket_hint, 1024, std::size_t{1} << 24));
     shift_ = 64 - std::countr_zero(buckets);
     head_.assign(buckets, -1);
@@ -113,6 +122,7 @@ void DriftingGrid::remove(std::int64_t g) {
 }
 
 void DriftingGrid::step_cell(std::int64_t g, int axis, int direction) {
+    if (columns_ && axis != 2) throw std::logic_error("drifting grid: a grain cannot cross a column's side");
     const Member member = unlink(g);
     cell_of_grain_[static_cast<std::size_t>(g)][static_cast<std::size_t>(axis)] += direction;
     link(g, member);

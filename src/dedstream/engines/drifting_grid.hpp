@@ -40,6 +40,12 @@ public:
     // paths' frame and their radii, two by two (motion::FlightPair): the touch
     // predictions' data, for paths that are lines there. Other paths look
     // their grains up by id.
+    //
+    // Columns: with infinite edges across the axis (e.x and e.y both
+    // infinite) a cell is a slab of the whole cross-section, e.z thick, and
+    // its neighbours are the slabs above and below: a grain crosses only the
+    // slabs' walls, and a visit reads 3 cells (9 for a new slab's) fewer than
+    // 27 hash lookups (docs/theory/fast-engine.md, "Drifting cells").
     DriftingGrid(const Vec3& edge_m, const Vec3& drift_m_s, std::size_t bucket_hint, std::size_t max_grains,
                  bool keep_lines = true);
 
@@ -50,13 +56,15 @@ public:
         sizeof(std::int64_t) + sizeof(Pair) / 2 + 2 * sizeof(std::int32_t) + sizeof(Cell);
 
     const Vec3& edge() const { return edge_; }
+    bool columns() const { return columns_; }
     const Vec3& drift() const { return drift_; }
     // Cell coordinates of lab position x at time t.
     Vec3 cell_coordinates(const Vec3& x, double t) const { return x - drift_ * t; }
-    // The lower corner, in cell coordinates, of a cell.
+    // The lower corner, in cell coordinates, of a cell (across the axis -infinity, for columns).
     Vec3 lower_corner(const Cell& c) const {
-        return {static_cast<double>(c[0]) * edge_.x, static_cast<double>(c[1]) * edge_.y,
-                static_cast<double>(c[2]) * edge_.z};
+        const double z = static_cast<double>(c[2]) * edge_.z;
+        if (columns_) return {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), z};
+        return {static_cast<double>(c[0]) * edge_.x, static_cast<double>(c[1]) * edge_.y, z};
     }
     // The cell holding lab position x at time t.
     Cell cell_of(const Vec3& x, double t) const {
@@ -81,6 +89,10 @@ public:
     // each axis's three fields (a key of a cell near c is one OR of them per axis, not a packing).
     template <typename Visit>
     void for_each_near(const Cell& c, Visit&& visit) const {
+        if (columns_) {  // the slabs below, at and above c (every grain is in column 0 across the axis)
+            for (const std::uint64_t kz : fields_around(c[2], 2)) for_each_with_key(kz, visit);
+            return;
+        }
         const Fields x = fields_around(c[0], 0), y = fields_around(c[1], 1), z = fields_around(c[2], 2);
         for (const std::uint64_t kz : z)
             for (const std::uint64_t ky : y)
@@ -109,10 +121,15 @@ public:
     }
     // The 9 cells that become neighbours when a grain moves from c one cell
     // along `axis` in `direction`: the far slab of the new cell's stencil.
+    // For columns (where a grain moves only along the axis) that is the one slab beyond.
     template <typename Visit>
     void for_each_in_new_slab(const Cell& moved_to, int axis, int direction, Visit&& visit) const {
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
         const std::uint64_t slab = field(moved_to[static_cast<std::size_t>(axis)] + direction, axis);
+        if (columns_) {
+            for_each_with_key(slab, visit);
+            return;
+        }
         const Fields fu = fields_around(moved_to[static_cast<std::size_t>(u)], u);
         const Fields fv = fields_around(moved_to[static_cast<std::size_t>(v)], v);
         for (const std::uint64_t ku : fu)
@@ -167,6 +184,7 @@ private:
     Member unlink(std::int64_t grain);
 
     Vec3 edge_;
+    bool columns_;  // infinite edges across the axis: cells are slabs (x and y coordinates always 0)
     Vec3 inv_edge_;
     Vec3 drift_;
     int shift_;

@@ -92,7 +92,10 @@ public:
           counter_(static_cast<std::size_t>(total_), 0),
           spin_(static_cast<std::size_t>(total_)),
           radius_(static_cast<std::size_t>(total_), 0.0),
-          exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()) {
+          exit_step_(static_cast<std::size_t>(total_), std::numeric_limits<std::int64_t>::max()),
+          watch_skin_m_(2.0 * model::SizeDistribution::of(c.powder).max_radius_m()),
+          gravity_m_s2_(norm(config_.gravity_m_s2)) {
+        if constexpr (Paths::lines_in_frame) watch_of_.assign(static_cast<std::size_t>(total_), -1);
         // The pieces to the observers that find the work plane's crossings on them. A flight ends at the
         // latest event for the grain less a step at most (a contact's onset lies within the step it is found
         // at): two steps of margin.
@@ -159,6 +162,40 @@ private:
     void join_stepper(std::int64_t g, std::int64_t k);
     void ensure_step_scheduled(std::int64_t k);
     void release_free_grains_after_step();
+
+    // A stepped grain's watch (paths that are lines only): the free grains near it, listed with their lines,
+    // so that each step tests those for overlaps rather than every grain of the cells around it (a column's
+    // slab holds a hundred grains and more). Listed: every free grain then within r_s + r_j + skin of it, and
+    // every grain made free since within that of it. A grain not listed stays more than r_s + r_j apart while
+    // the stepped grain's path since the listing, plus the free grains' greatest speed times the time since,
+    // is below the skin; beyond, the watch is listed again (a Verlet list between the stepper and the cells).
+    struct Watch {
+        std::int64_t grain = -1;  // the stepped grain; -1: unused
+        double listed_s = 0.0;
+        double path_m = 0.0;  // the stepped grain's path since
+        bool listed = false;
+        std::vector<std::int64_t> ids;
+        std::vector<std::uint32_t> counters;    // each listed grain's at listing: another is a later flight
+        std::vector<DriftingGrid::Pair> lines;  // grain k's line in lane k % 2 of lines[k / 2], as the cells hold it
+        void clear() {
+            ids.clear();
+            counters.clear();
+            lines.clear();
+        }
+        void add(std::int64_t id, std::uint32_t counter, const motion::FreeFlight& line, double radius) {
+            const std::size_t k = ids.size();
+            ids.push_back(id);
+            counters.push_back(counter);
+            if (k % 2 == 0) lines.emplace_back();
+            lines[k / 2].set(static_cast<int>(k % 2), line, radius);
+        }
+    };
+    Watch& watch_of(std::int64_t stepped_grain);
+    bool watch_holds(const Watch& w, double t) const;
+    void list_free_neighbours(Watch& w, const Vec3& x, double r, double t);
+    void find_free_grains_overlapping(std::size_t slot, double t, std::vector<std::int64_t>& found);
+    void watch_new_free_grain(std::int64_t g);
+    void advance_watches();
     void report_progress(double t);
 
     const model::Case& case_;
@@ -185,6 +222,12 @@ private:
     std::int64_t scheduled_step_ = -1;  // the grid step a Step event is queued for
     std::vector<std::size_t> scratch_;
     std::vector<std::int64_t> released_;  // the grains a step leaves without contact (reused)
+    const double watch_skin_m_;           // a diameter: grains move ~0.06 um a step, so a list holds for hundreds
+    const double gravity_m_s2_;
+    double fastest_free_frame_speed_m_s_ = 0.0;  // the greatest |U| of any line made free so far
+    std::vector<Watch> watches_;
+    std::vector<std::int32_t> watch_of_;  // by grain: its watch while stepped (-1: none)
+    std::vector<std::int32_t> unused_watches_;
     RunStats stats_;
 };
 
@@ -317,10 +360,12 @@ void FastRun<Paths>::make_free(std::int64_t g, double t_anchor, const Vec3& x, c
     predict_wall_touch(g, t_now, first_step);
     if (!case_.contact.enabled) return;  // no touches to find: no cells needed
 
-    if constexpr (Paths::lines_in_frame)
+    if constexpr (Paths::lines_in_frame) {
         grid_.insert(g, grid_.cell_of(x_now, t_now), paths_.frame_line(i), radius_[i]);
-    else
+        watch_new_free_grain(g);
+    } else {
         grid_.insert(g, grid_.cell_of(x_now, t_now));
+    }
     predict_crossing(g, t_now);
     grid_.for_each_near(grid_.cell(g),
                         [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
@@ -593,10 +638,14 @@ void FastRun<Paths>::on_step(const Event& e) {
         std::vector<std::int64_t> found;
         for (std::size_t s = 0; s < g.size(); ++s) {
             if (!g.alive[s]) continue;
-            overlaps_free_grain(g.position(s), g.radius[s], t, [&](std::int64_t j) {
-                found.push_back(j);
-                return false;  // go on: every overlapping grain joins
-            });
+            if constexpr (Paths::lines_in_frame) {
+                find_free_grains_overlapping(s, t, found);
+            } else {
+                overlaps_free_grain(g.position(s), g.radius[s], t, [&](std::int64_t j) {
+                    found.push_back(j);
+                    return false;  // go on: every overlapping grain joins
+                });
+            }
         }
         std::sort(found.begin(), found.end());  // join in the order of ids, whatever the cells
         for (std::int64_t j : found)
@@ -609,6 +658,7 @@ void FastRun<Paths>::on_step(const Event& e) {
     stats_.grain_steps += static_cast<std::int64_t>(stepper_.grains_in_flight());
     stepper_.step();
     ++stats_.steps;
+    if constexpr (Paths::lines_in_frame) advance_watches();
     // Grains that left the box while stepped are gone, as in the reference engine.
     stats_.grains_left += remove_escaped_grains(stepper_, box_, observer_, scratch_);
     for (std::size_t slot : scratch_) {
@@ -617,8 +667,119 @@ void FastRun<Paths>::on_step(const Event& e) {
         ++counter_[id];
     }
     forget_landed();
+    if constexpr (Paths::lines_in_frame)  // the watches of grains no longer stepped (left, landed, released)
+        for (std::size_t w = 0; w < watches_.size(); ++w) {
+            Watch& watch = watches_[w];
+            if (watch.grain < 0 || state_[static_cast<std::size_t>(watch.grain)] == GrainState::stepped) continue;
+            watch_of_[static_cast<std::size_t>(watch.grain)] = -1;
+            watch.grain = -1;
+            unused_watches_.push_back(static_cast<std::int32_t>(w));
+        }
     release_free_grains_after_step();
     if (stepper_.grains_in_flight() > 0) ensure_step_scheduled(stepper_.step_index());
+}
+
+// The watch of a stepped grain, a new one (not listed yet) if it has none.
+template <typename Paths>
+typename FastRun<Paths>::Watch& FastRun<Paths>::watch_of(std::int64_t stepped_grain) {
+    std::int32_t& at = watch_of_[static_cast<std::size_t>(stepped_grain)];
+    if (at < 0) {
+        if (unused_watches_.empty()) {
+            at = static_cast<std::int32_t>(watches_.size());
+            watches_.emplace_back();
+        } else {
+            at = unused_watches_.back();
+            unused_watches_.pop_back();
+        }
+        Watch& w = watches_[static_cast<std::size_t>(at)];
+        w.grain = stepped_grain;
+        w.listed = false;
+    }
+    return watches_[static_cast<std::size_t>(at)];
+}
+
+// Whether no free grain left off w's list can overlap its grain at t (see Watch). The free grains' lab speed is
+// at most |U| + |g| t on their lines; the margin covers the round-off of the sums.
+template <typename Paths>
+bool FastRun<Paths>::watch_holds(const Watch& w, double t) const {
+    if (!w.listed) return false;
+    const double free_speed = fastest_free_frame_speed_m_s_ + gravity_m_s2_ * std::abs(t);
+    return w.path_m + free_speed * (t - w.listed_s) < watch_skin_m_ * (1.0 - 1e-9);
+}
+
+// Lists every free grain within r + skin of a sphere at lab position x of radius r at time t, from the cells.
+template <typename Paths>
+void FastRun<Paths>::list_free_neighbours(Watch& w, const Vec3& x, double r, double t) {
+    w.clear();
+    w.listed = true;
+    w.listed_s = t;
+    w.path_m = 0.0;
+    const Vec3 X = paths_.frame(x, t);
+    const double listed_r = r + watch_skin_m_;
+    grid_.for_each_within(x, t, listed_r + max_radius_,
+                          [&](const std::int64_t* ids, const DriftingGrid::Pair* lines, std::size_t grains) {
+                              for (std::size_t k = 0; k < grains; k += 2) {
+                                  const unsigned lanes = motion::FlightLaw::overlapping(lines[k / 2], X, listed_r, t) &
+                                                         (k + 1 < grains ? 3u : 1u);
+                                  for (unsigned l = 0; l < 2; ++l)
+                                      if (lanes & (1u << l)) {
+                                          const std::int64_t j = ids[k + l];
+                                          w.add(j, counter_[static_cast<std::size_t>(j)],
+                                                lines[k / 2].flight(static_cast<int>(l)), lines[k / 2].radius[l]);
+                                      }
+                              }
+                          });
+}
+
+// Appends to `found` every free grain overlapping the stepped grain in `slot` at t (its watch's, listed again
+// first when it no longer holds): the grains the cells would give, by the same test of the same lines.
+template <typename Paths>
+void FastRun<Paths>::find_free_grains_overlapping(std::size_t slot, double t, std::vector<std::int64_t>& found) {
+    const GrainStore& g = stepper_.grains();
+    const Vec3 x = g.position(slot);
+    const double r = g.radius[slot];
+    Watch& w = watch_of(g.id[slot]);
+    if (!watch_holds(w, t)) list_free_neighbours(w, x, r, t);
+    const Vec3 X = paths_.frame(x, t);
+    const std::size_t n = w.ids.size();
+    for (std::size_t k = 0; k < n; k += 2) {
+        const unsigned lanes = motion::FlightLaw::overlapping(w.lines[k / 2], X, r, t) & (k + 1 < n ? 3u : 1u);
+        for (unsigned l = 0; l < 2; ++l)
+            if ((lanes & (1u << l)) && valid(w.ids[k + l], w.counters[k + l], GrainState::free))
+                found.push_back(w.ids[k + l]);
+    }
+}
+
+// A grain just made free (and filed in its cell) joins the list of every stepped grain it is near, by the
+// positions at the stepper's time.
+template <typename Paths>
+void FastRun<Paths>::watch_new_free_grain(std::int64_t g) {
+    const auto i = static_cast<std::size_t>(g);
+    const motion::FreeFlight& line = paths_.frame_line(i);
+    fastest_free_frame_speed_m_s_ = std::max(fastest_free_frame_speed_m_s_, norm(line.U));
+    if (stepper_.grains_in_flight() == 0) return;
+    const double t = stepper_.time_s();
+    const Vec3 Xj = line.frame_position(t);
+    for (Watch& w : watches_) {
+        if (w.grain < 0 || !w.listed) continue;  // unused, or listed from the cells when next asked
+        const std::optional<std::size_t> slot = stepper_.slot_of_grain(w.grain);
+        if (!slot) continue;
+        const GrainStore& grains = stepper_.grains();
+        const double reach = grains.radius[*slot] + radius_[i] + watch_skin_m_;
+        if (norm2(Xj - paths_.frame(grains.position(*slot), t)) < reach * reach)
+            w.add(g, counter_[i], line, radius_[i]);
+    }
+}
+
+// After a step: each stepped grain's path grows by the step's drift, |v| dt (its half-step velocity).
+template <typename Paths>
+void FastRun<Paths>::advance_watches() {
+    const GrainStore& g = stepper_.grains();
+    for (std::size_t s = 0; s < g.size(); ++s) {
+        if (!g.alive[s]) continue;
+        const std::int32_t at = watch_of_[static_cast<std::size_t>(g.id[s])];
+        if (at >= 0) watches_[static_cast<std::size_t>(at)].path_m += norm(g.velocity(s)) * dt_;
+    }
 }
 
 // A stepped grain with no contact after a step flies freely again from the
@@ -643,8 +804,9 @@ void FastRun<Paths>::release_free_grains_after_step() {
 }  // namespace
 
 Vec3 ballistic_cell_edges_diameters(double grains_per_diameter) {
-    constexpr double dense = 30.0;  // between the two measured regimes (23 and 46): see the header
-    return grains_per_diameter >= dense ? Vec3{16.0, 16.0, 2.0} : Vec3{48.0, 48.0, 4.0};
+    constexpr double dense = 30.0;  // between the measured regimes (23 and 46): see the header
+    constexpr double across = std::numeric_limits<double>::infinity();  // columns
+    return {across, across, grains_per_diameter >= dense ? 4.0 : 6.0};
 }
 
 double stream_grains_per_diameter(double insertion_rate_per_s, double largest_diameter_m, double typical_speed_m_s) {
@@ -653,18 +815,22 @@ double stream_grains_per_diameter(double insertion_rate_per_s, double largest_di
 
 FastEngine::FastEngine(FastEngineTuning tuning) : tuning_(tuning) {
     auto at_least_one = [](const std::optional<double>& edge) { return !edge || *edge >= 1.0; };
-    if (!at_least_one(tuning_.lateral_edge_diameters) || !(tuning_.lateral_edge_diameters_with_drag >= 1.0) ||
-        !at_least_one(tuning_.axial_edge_diameters))
-        throw std::invalid_argument("fast engine: cell edges must be at least one grain diameter");
+    if (!at_least_one(tuning_.lateral_edge_diameters) ||
+        !(tuning_.lateral_edge_diameters_with_drag >= 1.0 && std::isfinite(tuning_.lateral_edge_diameters_with_drag)) ||
+        !at_least_one(tuning_.axial_edge_diameters) ||
+        (tuning_.axial_edge_diameters && !std::isfinite(*tuning_.axial_edge_diameters)))
+        throw std::invalid_argument(
+            "fast engine: cell edges must be at least one grain diameter (under drag finite; without, infinite across "
+            "the axis for columns)");
     if (tuning_.drift_m_s && !(std::isfinite(tuning_.drift_m_s->x) && std::isfinite(tuning_.drift_m_s->y) &&
                                std::isfinite(tuning_.drift_m_s->z)))
         throw std::invalid_argument("fast engine: the cell drift must be finite");
 }
 
 std::size_t FastEngine::bytes_per_grain() {
-    // FastRun's arrays state_ ... exit_step_, and the grid's per-grain links.
+    // FastRun's arrays state_ ... exit_step_ and watch_of_, and the grid's per-grain links.
     return sizeof(GrainState) + sizeof(std::uint32_t) + sizeof(motion::FreeFlight) + sizeof(Vec3) + sizeof(double) +
-           sizeof(std::int64_t) + DriftingGrid::bytes_per_grain;
+           sizeof(std::int64_t) + sizeof(std::int32_t) + DriftingGrid::bytes_per_grain;
 }
 
 RunStats FastEngine::run(const model::Case& c, const inflow::ResolvedStream& stream, inflow::GrainSupply& supply,

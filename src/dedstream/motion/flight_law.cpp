@@ -1,5 +1,7 @@
 #include "dedstream/motion/flight_law.hpp"
 
+#include <cmath>
+
 #include "dedstream/core/constants.hpp"
 
 namespace dedstream::motion {
@@ -17,6 +19,7 @@ CellExit FlightLaw::leave_cell(const FreeFlight& f, double t_now, const Vec3& lo
     const double low[3] = {lo.x, lo.y, lo.z}, edges[3] = {edge.x, edge.y, edge.z};
     CellExit best;
     for (int k = 0; k < 3; ++k) {
+        if (std::isinf(edges[k])) continue;  // a column's side: never reached
         const IntervalExit out = leave_interval(y0[k], v[k], a[k], low[k], low[k] + edges[k]);
         if (out.tau < best.tau) best = {out.tau, k, out.side};
     }

@@ -1,6 +1,7 @@
 #include "dedstream/observe/stream_report.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "dedstream/core/helper_thread.hpp"
+#include "dedstream/core/radix_sort.hpp"
 #include "dedstream/core/sphere.hpp"
 #include "dedstream/inflow/steady_state.hpp"
 
@@ -94,20 +96,21 @@ const std::vector<PlaneSample>& hits_of(const TrajectoryRecorder::PlanePoints& p
 }
 
 // A plane's crossings as the waist's bootstrap takes them (waist.hpp): squared
-// distances from the mass-weighted centroid, ascending. Sorted as (r2,
-// crossing) pairs by r2 alone: std::sort makes the same comparisons and the
-// same moves as on the crossings' indices compared by their r2 (what it
-// sorted before), so equal radii keep the same order, without looking each r2
-// up through an index.
+// distances from the mass-weighted centroid, ascending; equal distances in
+// the order of their grains (the points' order: a stable sort).
 struct Radius {
     double r2;
     std::uint32_t sample_index;
 };
+struct RadiiScratch {
+    std::vector<Radius> radii, spare;  // the sort's two buffers
+};
 
-// Into `out`, whose vectors already hold p.size() slots, with `radii` as scratch: all memory the caller's
-// (on the helper thread, fresh memory is its own heap's, 4 KiB pages at ~8 us a first touch).
+// Into `out`, whose vectors already hold p.size() slots, with `scratch` reserved for as many: all memory the
+// caller's (on the helper thread, fresh memory is its own heap's, 4 KiB pages at ~8 us a first touch).
 void plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vector<double>& mass,
-                 const std::vector<std::uint32_t>& sample_index, std::vector<Radius>& radii, PlaneRadii& out) {
+                 const std::vector<std::uint32_t>& sample_index, RadiiScratch& scratch, PlaneRadii& out) {
+    std::vector<Radius>& radii = scratch.radii;
     double m = 0, mx = 0, my = 0;
     for (const auto& q : p) {
         const double w = mass[static_cast<std::size_t>(q.grain)];
@@ -120,7 +123,8 @@ void plane_radii(const TrajectoryRecorder::PlanePoints& p, const std::vector<dou
     for (std::size_t k = 0; k < p.size(); ++k)
         radii[k] = {(p[k].x - cx) * (p[k].x - cx) + (p[k].y - cy) * (p[k].y - cy),
                     sample_index[static_cast<std::size_t>(p[k].grain)]};
-    std::sort(radii.begin(), radii.end(), [](const Radius& a, const Radius& b) { return a.r2 < b.r2; });
+    // A sum of squares is +0 or positive: its bits order as it does.
+    radix_sort_by_key(radii, scratch.spare, [](const Radius& r) { return std::bit_cast<std::uint64_t>(r.r2); });
     for (std::size_t k = 0; k < radii.size(); ++k) {
         out.r2[k] = radii[k].r2;
         out.sample_index[k] = radii[k].sample_index;
@@ -186,8 +190,11 @@ void append_plane_radii(Points&& points, std::size_t count, const std::vector<do
         out[at + k].sample_index.resize(n);
         most = std::max(most, n);
     }
-    std::vector<Radius> scratch[2];
-    for (std::vector<Radius>& s : scratch) s.reserve(most);
+    RadiiScratch scratch[2];
+    for (RadiiScratch& s : scratch) {
+        s.radii.reserve(most);
+        s.spare.reserve(most);
+    }
     for_each_shared(static_cast<std::int64_t>(count), [&](std::int64_t k, int worker) {
         const auto u = static_cast<std::size_t>(k);
         plane_radii(points(u), mass, sample_index, scratch[worker], out[at + u]);
