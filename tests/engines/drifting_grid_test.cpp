@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include "dedstream/core/random.hpp"
@@ -289,4 +291,45 @@ TEST(DriftingGrid, CellOfAHugeCoordinateIsClamped) {
     EXPECT_EQ(c[0], 0);
     EXPECT_EQ(c[1], -(std::int64_t{1} << 62));
     EXPECT_EQ(c[2], std::int64_t{1} << 62);
+}
+
+// Columns (infinite edges across the axis): every grain is in column 0, a cell's neighbours are the slabs below,
+// at and above it, a move along the axis brings one new slab, and a column has no side to cross. The grains a
+// visit gives are exactly those of 27-cell visits in cells as wide as the whole population.
+TEST(DriftingGrid, ColumnsAreSlabsOfTheWholeCrossSection) {
+    constexpr double across = std::numeric_limits<double>::infinity();
+    const Vec3 slab{across, across, edge.z};
+    DriftingGrid columns(slab, drift, tiny_hint, 3000);
+    DriftingGrid wide(Vec3{1.0, 1.0, edge.z}, drift, tiny_hint, 3000);  // 1 m: one cell across, offset so
+    const Vec3 centred{0.5, 0.5, 0.0};                                  // the population sits inside it
+    const Population pop;
+    for (std::int64_t g = 0; g < static_cast<std::int64_t>(pop.X.size()); ++g) {
+        const Cell c = columns.cell_of(pop.X[g], t0);
+        EXPECT_EQ(c[0], 0);
+        EXPECT_EQ(c[1], 0);
+        columns.insert(g, c);
+        wide.insert(g, wide.cell_of(pop.X[g] + centred, t0));
+    }
+    EXPECT_TRUE(columns.columns());
+    EXPECT_FALSE(wide.columns());
+    EXPECT_EQ(columns.lower_corner({0, 0, 3}).x, -across);
+    EXPECT_EQ(columns.lower_corner({0, 0, 3}).z, 3 * edge.z);
+    std::size_t seen = 0;
+    for (std::int64_t z = -18; z <= 18; ++z) {
+        const Cell c{0, 0, z},
+            w = wide.cell_of(Vec3{0, 0, (static_cast<double>(z) + 0.5) * edge.z} + centred + drift * t0, t0);
+        const auto near = visits([&](auto f) { columns.for_each_near(c, f); });
+        EXPECT_EQ(near, visits([&](auto f) { wide.for_each_near(w, f); })) << z;
+        for (const int direction : {-1, 1})
+            EXPECT_EQ(visits([&](auto f) { columns.for_each_in_new_slab(c, 2, direction, f); }),
+                      visits([&](auto f) { wide.for_each_in_new_slab(w, 2, direction, f); }))
+                << z << " " << direction;
+        seen += near.size();
+    }
+    EXPECT_GT(seen, 3000u);
+    EXPECT_THROW(columns.step_cell(0, 0, 1), std::logic_error);
+    columns.step_cell(0, 2, 1);  // along the axis: fine
+    EXPECT_EQ(columns.cell(0)[2], pop.cells[0][2] + 1);
+    EXPECT_THROW(DriftingGrid(Vec3{across, 1e-4, 1e-4}, drift, tiny_hint, 1), std::invalid_argument);
+    EXPECT_THROW(DriftingGrid(Vec3{1e-4, 1e-4, across}, drift, tiny_hint, 1), std::invalid_argument);
 }
