@@ -190,15 +190,23 @@ void append_plane_radii(Points&& points, std::size_t count, const std::vector<do
         out[at + k].sample_index.resize(n);
         most = std::max(most, n);
     }
+    // On two workers while their sort buffers are small (32 bytes a crossing each: 10^6 crossings would hold
+    // 32 MB more), else on this thread alone.
+    constexpr std::size_t second_worker_bytes = std::size_t{8} << 20;
+    const int workers = most * 2 * sizeof(Radius) <= second_worker_bytes ? detail::shared_workers() : 1;
     RadiiScratch scratch[2];
-    for (RadiiScratch& s : scratch) {
-        s.radii.reserve(most);
-        s.spare.reserve(most);
+    for (int w = 0; w < workers; ++w) {
+        scratch[w].radii.reserve(most);
+        scratch[w].spare.reserve(most);
     }
-    for_each_shared(static_cast<std::int64_t>(count), [&](std::int64_t k, int worker) {
+    auto sort_plane = [&](std::int64_t k, int worker) {
         const auto u = static_cast<std::size_t>(k);
         plane_radii(points(u), mass, sample_index, scratch[worker], out[at + u]);
-    });
+    };
+    if (workers == 2)
+        for_each_shared(static_cast<std::int64_t>(count), sort_plane);
+    else
+        for (std::int64_t k = 0; k < static_cast<std::int64_t>(count); ++k) sort_plane(k, 0);
 }
 
 CausticReport caustic_of(const TrajectoryRecorder& paths, const Sample& all, const StreamReportSettings& settings) {
