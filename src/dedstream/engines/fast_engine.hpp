@@ -47,12 +47,14 @@ struct FastEngineTuning {
 // free paths without drag, from the stream's line density: the grains per
 // grain diameter of stream length, all outlets together (N_dot d / v, d the
 // largest grain's diameter, v the grains' typical speed). Among cells that
-// move with the stream grains move mostly sideways, so wide, flat cells cross
-// least; how wide pays depends on how many grains a cell then holds. Measured
-// with bench/densest_point (docs/notes/2026-12-25-cells-by-density.md): the
-// densest paper point (46 grains a diameter) is cheapest in 16 x 16 x 2 cells,
-// every stream of 23 or fewer in 48 x 48 x 4 (10-25 % less time than in
-// 16 x 16 x 2; the densest point 34 % more).
+// move with the stream grains move mostly sideways, so cells that span the
+// whole cross-section cross least: columns (infinite edges across the axis),
+// 4 diameters thick from 30 grains a diameter on, 6 below. Measured with
+// bench/densest_point (docs/notes/2026-12-25-columns.md): 10^4 grains take
+// 31-51 % less time than in the cells chosen before (16 x 16 x 2 from 30 on,
+// 48 x 48 x 4 below) at every stream from 2.5 to 46 grains a diameter (the
+// densest point 32 %), a grain in a contact watching its free neighbours
+// (FastRun::Watch) rather than looking them up in the cells every step.
 Vec3 ballistic_cell_edges_diameters(double grains_per_diameter);
 // N_dot d / v, the argument above.
 double stream_grains_per_diameter(double insertion_rate_per_s, double largest_diameter_m, double typical_speed_m_s);
