@@ -36,6 +36,14 @@ set(DEDSTREAM_STREAM_TESTS
     # Whole runs checked against a brute-force rendering, a closed form over a stream or a serial run (the
     # sanitizer stage's longest after the list above: 5-11 s each under ASan; their pieces have unit tests).
     Camera.WidthsMatchABruteForceRenderingOfTheSamePaths
+    # The jackknives against measuring without each group, and over independent seeds; the engine's pieces under
+    # drag against the reference rows (4-11 s each under ASan, 39 s together; their unit-tier siblings: the
+    # thread-count, few-grains and formula tests, UnderDragTheEnginePiecesGiveTheReferenceRowsInTheJets).
+    LaserJackknife.LeaveOneGroupOutMatchesTheMeasureWithoutTheGroup
+    LaserJackknife.StandardErrorMatchesTheSpreadOverSeeds
+    CameraJackknife.LeaveOneGroupOutRowsMatchRenderingTheOtherGroupsAlone
+    CameraJackknife.StandardErrorMatchesTheSpreadOverSeeds
+    Trajectories.UnderDragTheEnginePiecesGiveTheReferenceRowsInAUniformGas
     # The drag variants (gas.integrator, gas.jets_table_um): whole runs, and tables of 10^6-10^7 nodes (2-8 s
     # each, 0.3 GB; TabulatedJets.KinksAndTheOutsideAreExact and the DOP853 tests against scipy stay in every build).
     TabulatedJets.VariantsFollowTheDefaultOnAShortStream
