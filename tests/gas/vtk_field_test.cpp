@@ -822,6 +822,12 @@ TEST(VtkField, LegacyCellBlocksAreCheckedBeforeVtkWalksThem) {
                           {"the keyword \"FROBNICATE\" (allowed: a legacy VTK file of DATASET"}));
     const std::string cut_cells = write_text("cells_cut.vtk", head + "CELLS 1 9\n8 0 1 2\n");
     EXPECT_TRUE(has_parts(error_of([&] { gas::read_vtk_field(cut_cells, g); }), {"it ends within CELLS"}));
+    // Its fifth: the format line is ASCII to VTK by its first five letters; the file must be walked all the same.
+    const std::string format_prefix =
+        write_text("format_prefix.vtk",
+                   "# vtk DataFile VersionDataArray $.0\nx\nASCIIDataArray\nDATASET UNSTRUCTURED_GRID\nfieldS *!douMMM "
+                   "2 1\n0 0 DataArray1\n");
+    EXPECT_TRUE(has_parts(error_of([&] { gas::read_vtk_field(format_prefix, g); }), {"data type \"DataArray1\""}));
     // Its second: points cut short, so that VTK reads the next keyword as a coordinate, fails, and reads on.
     const std::string cut_points = write_text(
         "points_short.vtk",

@@ -424,9 +424,11 @@ void check_vtk_legacy_header(const std::string& path, double limit_bytes) {
     if (!starts_with(first, "# vtk DataFile") || at == std::string::npos) return;  // VTK refuses it
     const bool modern = std::atof(first.c_str() + at + 7) >= 5.0;  // CELLS as OFFSETS and CONNECTIVITY arrays
     f.line();                                                      // the title
+    // VTK takes the format by its first letters ("ASCIIDataArray" is ASCII to it: a fuzzed file read so went
+    // unwalked into a crash), so the walk does too.
     const std::string format = f.lower_token();
-    if (format != "ascii" && format != "binary") return;
-    f.binary = format == "binary";
+    if (!starts_with(format, "ascii") && !starts_with(format, "binary")) return;  // VTK refuses it
+    f.binary = starts_with(format, "binary");
     // VTK 9.1's legacy readers read on past their own errors (data cut short, a type they do not know, a cell
     // list past its block), into crashes and heap corruption: the file is walked here first, keyword by
     // keyword as they match them (by prefix), and whatever this walk cannot follow is refused.
